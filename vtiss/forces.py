@@ -105,7 +105,10 @@ def contact_force_rows(model: CoupledModel, mats: CoupledMatrices) -> ContactFor
         m = v.wheelset_mass
         # S = Q_L + Q_R = m g + F_z - m z'';  B = b0 (Q_L - Q_R) = I phi'' - M_x - r0 (Y_L + Y_R).
         s_d, s_v, s_a = fz_d, fz_v, -m * z_row
-        b_d = -mx_d - r0 * (y_left_d + y_right_d)
+        # The gravitational stiffness acts on the wheelset's lateral coordinate only (the WRI
+        # element gives it no roll term), so with a roll coordinate it carries no roll moment;
+        # without one (seed) the quasi-static split keeps it, as the seed's lateral force does.
+        b_d = -mx_d if p.formulation == "consistent" else -mx_d - r0 * (y_left_d + y_right_d)
         b_v = -mx_v - r0 * (y_left_v + y_right_v)
         b_a = roll_inertia * roll_row
         for sign in (+1, -1):

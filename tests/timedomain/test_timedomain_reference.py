@@ -14,13 +14,21 @@ from vtiss.timedomain.simulate import decay_length
 SPEED = 350 / 3.6
 
 
-def test_fast_path_equals_naive_reassembly(preset, small_track):
+def _random_profile():
+    from vtiss.irregularity import COMPONENTS, generate_profile, get_spectrum
+
+    return generate_profile([get_spectrum("china-hsr", c) for c in COMPONENTS], 200.0, 0.25, seed=3, band=(2.0, 120.0), method="fft")
+
+
+@pytest.mark.parametrize("kind", ["harmonic_vertical", "random_all_components"])
+def test_fast_path_equals_naive_reassembly(preset, small_track, kind):
     # Same equations (the seed's eliminated eq 23, per-step update, no convective terms), two
     # independent solution paths: constant banded Cholesky + contact rows vs re-assembled sparse
-    # LU of the whole system each step. Only round-off may differ: 1e-6 relative.
+    # LU of the whole system each step. Only round-off may differ: 1e-6 relative. The random case
+    # has lateral inputs, which reach the vertical forces through the wheelset's roll balance.
     n_steps, dt = 60, 1e-4
     wheelbase = 20.0
-    profile = HarmonicIrregularity("vertical", 1.0e-3, 12.0, 200.0)
+    profile = HarmonicIrregularity("vertical", 1.0e-3, 12.0, 200.0) if kind == "harmonic_vertical" else _random_profile()
     start = wheelbase + 1.0
     fast = simulate(preset, SPEED, n_steps * dt, dt=dt, irregularity=profile, start_position=start, track=small_track,
                     convective=False, integrator="newmark", warmup=0.0)
@@ -41,6 +49,10 @@ def test_fast_path_equals_naive_reassembly(preset, small_track):
     scale = np.abs(slow["Q"]).max()
     # Step 0 differs by construction (the naive path's forces at rest use a = 0 for the wheels).
     assert np.abs(fast.wheel_force_vertical[1:] - slow["Q"][1:]).max() <= 1e-6 * scale
+    lateral_scale = np.abs(slow["Y"][1:]).max()
+    if kind == "random_all_components":
+        assert lateral_scale > 100.0  # N: the lateral inputs do load the rails, so the check below has teeth
+    assert np.abs(fast.wheel_force_lateral[1:] - slow["Y"][1:]).max() <= 1e-6 * max(lateral_scale, 1e-9 * scale)
     for name in ("car_z", "bogie1_z", "bogie2_pitch", "car_y"):
         i = model.vehicle_dofs.index(name)
         ref = slow["x"][:, i]

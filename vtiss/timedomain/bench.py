@@ -53,8 +53,6 @@ def run_time_benchmark(repeats: int = 3, duration: float = 1.0, dt: float = 1e-4
     # Baseline on the same equations as a fast run with the seed's per-step update.
     track = SlabTrack(params.track, n_slabs=result.metadata["n_slabs"], slab_mesh=(4, 2))
     n = int(baseline_steps)
-    fast_same = simulate(params, speed, n * dt, dt=dt, irregularity=profile, start_position=start, track=track,
-                         integrator="newmark", convective=False, warmup=0.0)
     model = CoupledModel(params, track, speed)
     front0 = track.rails.x_first + max(6.0, decay_length(params)) + model.length
     w = wheel_inputs(profile, speed, start + model.offsets, dt * np.arange(n + 1))
@@ -62,11 +60,19 @@ def run_time_benchmark(repeats: int = 3, duration: float = 1.0, dt: float = 1e-4
     st, _ = _moving_start(system, front0, w.displacement[0])
     sel = system.vehicle.coordinates.ell(CONTACT_VEHICLE_DOFS)
     initial = tuple(np.concatenate([getattr(st, a)[sel], getattr(st, b)]) for a, b in (("q", "s"), ("qd", "sd"), ("qdd", "sdd")))
+    fast_same = simulate(params, speed, n * dt, dt=dt, irregularity=profile, start_position=start, track=track,
+                         integrator="newmark", convective=False, warmup=0.0)
     t0 = time.perf_counter()
     slow = naive_newmark(model, front0, n, dt, (w.displacement, w.velocity, w.acceleration), initial=initial)
     baseline_wall = time.perf_counter() - t0
-    q_fast, q_slow = fast_same.wheel_force_vertical[1:], slow["Q"][1:]
-    rel = float(np.abs(q_fast - q_slow).max() / np.abs(q_slow).max())
+    rel = {}
+    for key, fast_key in (("Q", "wheel_force_vertical"), ("Y", "wheel_force_lateral")):
+        fast_values, slow_values = getattr(fast_same, fast_key)[1:], slow[key][1:]
+        rel[key] = float(np.abs(fast_values - slow_values).max() / np.abs(slow_values).max())
+    names = list(CONTACT_VEHICLE_DOFS)
+    idx = [fast_same.dof_names.index(nm) for nm in names]
+    x_fast, x_slow = fast_same.displacement[1:, idx], slow["x"][1:, : len(names)]
+    rel["vehicle_displacement"] = float(np.max(np.abs(x_fast - x_slow).max(axis=0) / np.maximum(np.abs(x_slow).max(axis=0), 1e-300)))
     per_sim_s = fast_wall / duration
     baseline_per_sim_s = baseline_wall / (n * dt)
     return {
@@ -81,6 +87,9 @@ def run_time_benchmark(repeats: int = 3, duration: float = 1.0, dt: float = 1e-4
         "baseline_steps": n,
         "speedup": baseline_per_sim_s / per_sim_s,
         "peak_rss_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0,
-        "max_rel_diff_vs_baseline": rel,
-        "max_rel_diff_definition": "max |Q_fast - Q_baseline| / max |Q_baseline| over the baseline steps, vertical wheel-rail forces, same equations",
+        "max_rel_diff_vs_baseline": max(rel.values()),
+        "max_rel_diff_by_output": rel,
+        "max_rel_diff_definition": "max over the baseline steps (after t = 0) of |fast - baseline| / max |baseline|, per output "
+                                   "(vertical and lateral wheel-rail forces; each vehicle coordinate's displacement), the largest "
+                                   "reported; same equations (Newmark average acceleration, the seed's per-step update)",
     }

@@ -96,10 +96,13 @@ class Newmark:
         w_q, w_s = v_q - a_coef * u_q, v_s - a_coef * u_s  # v_new = a_coef u_new + w
         cM = 1.0 / (beta * dt * dt)
         b_q = p * system.Fv + cM * (system.Mv @ u_q) - p * (system.Cv @ w_q)
-        b_s = cM * op.mul("M", u_s) - p * op.mul("C", w_s)
         if alpha != 0.0:
+            # HHT's alpha f_n with the track's internal force f_n = C v_n + K x_n + (contact)_n
+            # folded into the one sparse product M a + C b + K c.
             b_q = b_q - alpha * (system.Fv - state.extra["f_q"])
-            b_s = b_s + alpha * state.extra["f_s"]
+            b_s = op.combine(cM * u_s, alpha * state.sd - p * w_s, alpha * state.s) + alpha * state.extra["track_contact"]
+        else:
+            b_s = op.combine(cM * u_s, -p * w_s, np.zeros_like(u_s))
         cons, creep, grav = _row_setup(system, rows, *contact)
         active = np.concatenate([cons, creep, grav])
         w = system.row_weights
@@ -107,16 +110,17 @@ class Newmark:
         known_r = rows.known @ inputs.r
         known_rd = rows.known @ inputs.rd
         cM = 1.0 / (beta * dt * dt)
+        # Track parts of the rows: at u_s (displacement level) with the convective acceleration
+        # terms of the moving contact point (taken at the predicted state), and at w_s.
+        tu, _, conv = rows.kinematics(u_s, v_s, np.zeros_like(u_s), system.speed, contact_convective(system))
         w_rows = rows.vehicle[creep] @ w_q + rows.track_values(w_s)[creep] if creep.size else np.zeros(0)
         # Contact constraints at the acceleration level, a_{n+1} = cM (u_{n+1} - u_tilde): the wheels
         # in contact accelerate with the rail surface under them (plus the convective terms of the
         # moving contact point, taken at the predicted state). Imposing the wheel heights directly
         # (displacement level, index 3) makes the trapezoidal rule's contact force chatter at the
         # Nyquist frequency; the heights themselves are re-imposed before every step (slaving).
-        target = rows.known[cons] @ inputs.rdd
-        if contact_convective(system):
-            target = target + system.convective_values(rows, u_s, v_s)[1][cons]
-        c_cons = (rows.vehicle[cons] @ u_q + rows.track_values(u_s)[cons]) - target / cM
+        target = rows.known[cons] @ inputs.rdd + conv[cons]
+        c_cons = (rows.vehicle[cons] @ u_q + tu[cons]) - target / cM
         c = np.concatenate([c_cons, -(w_rows + known_rd[creep]) / a_coef, -known_r[grav]])
         q, s, z = system.solve(b_q, b_s, rows, active, inv_w, c)
         qd, sd = a_coef * q + w_q, a_coef * s + w_s
@@ -125,15 +129,14 @@ class Newmark:
         forces[active] = z / p
         new = State(state.t + dt, q, s, qd, sd, qdd, sdd, forces)
         if alpha != 0.0:
-            new.extra["f_q"], new.extra["f_s"] = self._internal_force(system, new, rows, active, forces)
+            new.extra["f_q"], new.extra["track_contact"] = self._internal_force(system, new, rows, active, forces)
         return new
 
     def _internal_force(self, system, state, rows, active, forces):
-        """Internal plus contact force vector (vehicle, track) at a converged state, for HHT."""
-        op = system.op
+        """For HHT at a converged state: the vehicle's internal plus contact force vector, and the
+        contact force vector on the track (its internal part C v + K x is formed in the next step)."""
         f_q = system.Cv @ state.qd + system.Kv @ state.q + rows.vehicle[active].T @ forces[active]
-        f_s = op.mul("C", state.sd) + op.mul("K", state.s) + rows.basis.transpose(rows.combination[active].T @ forces[active])
-        return f_q, f_s
+        return f_q, rows.basis.transpose(rows.combination[active].T @ forces[active])
 
 
 class HHT(Newmark):
@@ -211,7 +214,7 @@ class Zhai:
         forces[grav] = w[grav] * values_u[grav]
         springs = np.concatenate([creep, grav])
         b_q = system.Fv - system.Cv @ qd - system.Kv @ q - rows.vehicle[springs].T @ forces[springs]
-        b_s = -op.mul("C", sd) - op.mul("K", s) - rows.basis.transpose(rows.combination[springs].T @ forces[springs])
+        b_s = -op.combine(np.zeros_like(s), sd, s) - rows.basis.transpose(rows.combination[springs].T @ forces[springs])
         # Constraint accelerations: the contact wheels accelerate with the rails under them,
         # R a + R_k r'' + (convective terms of the moving contact point) = 0.
         c = -(rows.known[cons] @ inputs.rdd)

@@ -90,6 +90,8 @@ class Interaction:
         )
         self.gravitational_weights = np.full(n_ws, gravitational_stiffness)
         self._dof_cache = {}
+        self._polynomials = self._weight_polynomials()
+        self._x_first, self._n_elements = float(track.rails.x_first), int(track.rails.n_elements)
         self._vehicle_rows = self._build_vehicle_rows()
         self._known_rows = self._build_known_rows()
 
@@ -164,7 +166,7 @@ class Interaction:
         V, theta_z), Ln, Rn (linear on theta_x), Lx, Rx (linear on U); linear rows use 2 of the 4
         slots (the other weights are zero).
         """
-        element, zeta = self.track.locate(positions)
+        element, zeta = self._locate(positions)
         n_ws = len(WHEELSETS)
         key = element.tobytes()
         dofs = self._dof_cache.get(key)
@@ -179,16 +181,34 @@ class Interaction:
             if len(self._dof_cache) > 256:
                 self._dof_cache.clear()
             self._dof_cache[key] = dofs
+        # All weights are cubics in s = zeta / l: one product with the monomials per call.
+        monomials = (zeta / self.length)[:, None] ** np.arange(4)
+        out = [(monomials @ self._polynomials[order]).reshape(-1, 4) for order in derivatives]
+        return dofs, out
+
+    def _weight_polynomials(self) -> list[np.ndarray]:
+        """Per zeta-derivative order, the (4, 32) map from the monomials 1, s, s^2, s^3 to one
+        wheelset's basis weights (8 rows x 4 slots), fitted exactly from the closed forms."""
+        nodes = np.linspace(0.0, 1.0, 4)
+        vandermonde_inv = np.linalg.inv(nodes[:, None] ** np.arange(4))
         out = []
-        for order in derivatives:
-            h = hermite_values(zeta, self.length, order)
-            lin = linear_values(zeta, self.length, order)
-            weights = np.zeros((n_ws, 8, 4))
+        for order in range(3):
+            zeta = nodes * self.length
+            h, lin = hermite_values(zeta, self.length, order), linear_values(zeta, self.length, order)
+            weights = np.zeros((4, 8, 4))
             weights[:, 0:2, :] = h[:, None, :]
             weights[:, 2:4, :] = (h * _LATERAL_SIGNS)[:, None, :]
             weights[:, 4:8, :2] = lin[:, None, :]
-            out.append(weights.reshape(-1, 4))
-        return dofs, out
+            out.append(vandermonde_inv @ weights.reshape(4, 32))
+        return out
+
+    def _locate(self, positions: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Rail element and zeta of each position (uniform rail elements); off the rail is refused."""
+        u = (positions - self._x_first) / self.length
+        element = np.floor(u).astype(int)
+        if element.min() < 0 or element.max() >= self._n_elements:
+            return self.track.locate(positions)  # exact end nodes are clipped; off the rail raises
+        return element, (u - element) * self.length
 
     @property
     def vehicle_rows(self) -> np.ndarray:

@@ -120,7 +120,7 @@ def _static_state(system, front, r0):
     forces[active] = z
     zeros_q, zeros_s = np.zeros_like(q), np.zeros_like(s)
     state = State(0.0, q, s, zeros_q, zeros_s, zeros_q.copy(), zeros_s.copy(), forces)
-    state.extra["f_q"], state.extra["f_s"] = system.Fv.copy(), np.zeros_like(s)
+    state.extra["f_q"], state.extra["track_contact"] = system.Fv.copy(), np.zeros_like(s)
     return state, rows
 
 
@@ -142,7 +142,9 @@ def _moving_start(system, front0, r0):
         setattr(st0, rate, V * (plus - minus) / (2 * h))
         setattr(st0, rate + "d", V * V * (plus - 2 * mid + minus) / (h * h))
     rows = system.rows(front0, derivatives=True)
-    st0.extra["f_q"], st0.extra["f_s"] = system.Fv.copy(), np.zeros_like(st0.s)
+    # HHT's internal force at t = 0 taken as in static equilibrium (f = 0 on the track): the
+    # contact part is what makes C v + K x + contact vanish.
+    st0.extra["f_q"], st0.extra["track_contact"] = system.Fv.copy(), -system.op.combine(np.zeros_like(st0.s), st0.sd, st0.s)
     return st0, rows
 
 
@@ -175,6 +177,13 @@ def _primary_z_index(vehicle) -> np.ndarray:
     from vtiss.dofs import SPRING_NAMES
 
     return np.array([[SPRING_NAMES.index(f"primary_z_{w}_{s}") for s in ("left", "right")] for w in WHEELSETS])
+
+
+def _dalembert_map(params: Parameters, names) -> tuple[np.ndarray, np.ndarray]:
+    """(static (4, 2), linear map (4, 2, n)) of :func:`_dalembert`, which is affine in qdd."""
+    n = len(names)
+    static = _dalembert(params, names, np.zeros(n))
+    return static, np.stack([_dalembert(params, names, e) - static for e in np.eye(n)], axis=-1)
 
 
 def _dalembert(params: Parameters, names, qdd: np.ndarray) -> np.ndarray:
@@ -234,6 +243,7 @@ def simulate(
     integrator_options: dict | None = None,
     convective: bool = True,
     warmup: float = 0.02,
+    wheel_signals=None,
 ) -> SimulationResult:
     """Run the coupled vehicle-track model in time.
 
@@ -277,6 +287,10 @@ def simulate(
         along the deflected rail (V N' W, V^2 N'' W); default True. False reproduces the seed's
         elimination with matrices merely updated per step, which at 350 km/h adds a spurious
         mean wheel load of about m_w V^2 w''/2 per wheel (see docs/timedomain.md).
+    wheel_signals : (R, Rd, Rdd), optional
+        The irregularity already evaluated at the wheels: three arrays (n_steps + 1, 16) of
+        displacement (m), rate (m/s) and acceleration (m/s^2), columns as
+        :func:`vtiss.irregularity.wheel_inputs`; instead of ``irregularity``.
     """
     speed = float(speed)
     for name, value, unit in (("duration", duration, "s"), ("dt", dt, "s")):
@@ -313,7 +327,14 @@ def simulate(
     front0 = track.rails.x_first + margin + system.wheelbase
     times = np.arange(n_steps + 1) * dt
     offsets = start_position + system.offsets
-    if irregularity is not None:
+    if wheel_signals is not None:
+        if irregularity is not None:
+            raise ParameterError("give irregularity or wheel_signals, not both")
+        R, Rd, Rdd = (np.asarray(a, dtype=float) for a in wheel_signals)
+        for label, arr in (("R", R), ("Rd", Rd), ("Rdd", Rdd)):
+            if arr.shape != (n_steps + 1, 4 * len(WHEELSETS)) or not np.all(np.isfinite(arr)):
+                raise ParameterError(f"wheel_signals {label}: need finite values of shape ({n_steps + 1}, {4 * len(WHEELSETS)}), got {arr.shape}")
+    elif irregularity is not None:
         from vtiss.irregularity import wheel_inputs
 
         inputs = wheel_inputs(irregularity, speed, offsets, times)
@@ -335,12 +356,14 @@ def simulate(
     started = _time.perf_counter()
     z_static = state.q.copy()
 
+    dalembert_static, dalembert_linear = _dalembert_map(params, names)
+
     def record(i, st, rw, inp_r, wc):
         j = i // record_every
         Q, Y, rv, rl = _wheel_forces(system, st, rw, inp_r)
         rec["disp"][j], rec["vel"][j], rec["acc"][j] = st.q, st.qd, st.qdd
         rec["Q"][j], rec["Y"][j], rec["rv"][j], rec["rl"][j] = Q, Y, rv, rl
-        rec["QDA"][j] = _dalembert(system.params, names, st.qdd)
+        rec["QDA"][j] = dalembert_static + dalembert_linear @ st.qdd
         rec["contact"][j] = wc
 
     def advance(state, rows_prev, front, inputs_n, t_new, r_prev):
@@ -436,10 +459,7 @@ def _slaved(system, state: State, rows, r, rd, rdd, constraint_mask) -> State:
     """
     g = system.groups
     cons = np.arange(g["constraint"].start, g["constraint"].stop)[constraint_mask]
-    t0, t1, t2 = rows.track_values(state.s), rows.track_values(state.sd), rows.track_values(state.sdd)
-    if system.convective:
-        c1, c2 = system.convective_values(rows, state.s, state.sd)
-        t1, t2 = t1 + c1, t2 + c2
+    t0, t1, t2 = rows.kinematics(state.s, state.sd, state.sdd, system.speed, system.convective)
     return State(state.t, system.slave(state.q, t0, r, rows, cons), state.s, system.slave(state.qd, t1, rd, rows, cons),
                  state.sd, system.slave(state.qdd, t2, rdd, rows, cons), state.sdd, state.forces, state.extra)
 
@@ -471,7 +491,7 @@ def _shift_state(system, state: State) -> State:
     """Move the track state one cell back (the window follows the vehicle)."""
     op = system.op
     new = State(state.t, state.q, op.shift(state.s, -1), state.qd, op.shift(state.sd, -1), state.qdd, op.shift(state.sdd, -1), state.forces, dict(state.extra))
-    for key in ("f_s", "sdd_prev"):
+    for key in ("track_contact", "sdd_prev"):
         if key in new.extra:
             new.extra[key] = op.shift(new.extra[key], -1)
     return new
@@ -483,18 +503,15 @@ def _update_contact(system, state, rows, inputs, wheel_contact) -> bool:
     forces = state.forces[g["constraint"]]
     gap_rows = rows.values(state.q, state.s, inputs.r)[g["constraint"]]
     consistent = system.interaction.consistent
-    changed = False
     per_wheel_force = forces.reshape(4, 2) if consistent else np.repeat(forces[:, None], 2, axis=1)
     per_wheel_gap = gap_rows.reshape(4, 2) if consistent else np.repeat(gap_rows[:, None], 2, axis=1)
-    for k in range(4):
-        for side in range(2):
-            if wheel_contact[k, side] and per_wheel_force[k, side] < 0.0:
-                wheel_contact[k, side] = False
-                changed = True
-            elif not wheel_contact[k, side] and per_wheel_gap[k, side] > 0.0:
-                # Z down: a positive row value means the wheel is below the rail surface.
-                wheel_contact[k, side] = True
-                changed = True
+    # Release tensile contacts; restore free wheels below the rail surface (Z down: a positive
+    # row value means the wheel is below it).
+    release = wheel_contact & (per_wheel_force < 0.0)
+    restore = ~wheel_contact & (per_wheel_gap > 0.0)
+    changed = bool(release.any() or restore.any())
+    wheel_contact[release] = False
+    wheel_contact[restore] = True
     if not consistent:
         both = wheel_contact.all(axis=1) | ~wheel_contact.any(axis=1)
         wheel_contact[~both] = False
@@ -502,6 +519,9 @@ def _update_contact(system, state, rows, inputs, wheel_contact) -> bool:
 
 
 def _check_finite(state: State, t: float, names, reference) -> None:
+    # Fast path: one reduction each; a NaN fails both comparisons and falls through to the report.
+    if float(np.abs(state.q - reference).max()) <= 1.0 and math.isfinite(float(state.qd @ state.qd + state.qdd @ state.qdd + state.s @ state.s)):
+        return
     for label, arr in (("displacement", state.q), ("velocity", state.qd), ("acceleration", state.qdd)):
         bad = ~np.isfinite(arr)
         if np.any(bad):

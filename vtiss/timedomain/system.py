@@ -46,6 +46,20 @@ class Rows:
     def values(self, q: np.ndarray, s: np.ndarray, r: np.ndarray) -> np.ndarray:
         return self.vehicle @ q + self.track_values(s) + self.known @ r
 
+    def kinematics(self, s: np.ndarray, sd: np.ndarray, sdd: np.ndarray, speed: float, convective: bool = True):
+        """Track parts of every row at displacement, rate and acceleration level for a contact point
+        moving at ``speed``: R s, R s' + V R' s, R s'' + 2 V R' s' + V^2 R'' s (R', R'': zeta-derivative
+        rows); the V terms only with ``convective``. One gather of the three track vectors."""
+        X = np.stack([s, sd, sdd], axis=-1)
+        t = self.combination @ self.basis.dot(X)
+        t0, t1, t2 = t[:, 0], t[:, 1], t[:, 2]
+        if convective:
+            d1 = self.combination @ self.basis_d1.dot(X[..., :2])
+            d2 = self.combination @ self.basis_d2.dot(s)
+            t1 = t1 + speed * d1[:, 0]
+            t2 = t2 + 2 * speed * d1[:, 1] + speed * speed * d2
+        return t0, t1, t2
+
 
 class CoupledSystem:
     """Free vehicle, WRI rows and track operator at speed ``speed`` (m/s).
@@ -84,6 +98,7 @@ class CoupledSystem:
         self.row_kind[self.groups["creep"]] = 1
         self.row_kind[self.groups["gravitational"]] = 2
         self._configured = None
+        self._slave_cache = {}
 
     @property
     def wheelbase(self) -> float:
@@ -104,6 +119,18 @@ class CoupledSystem:
             return
         self.op.configure(c_K, c_M, c_C)
         self.Av = c_K * self.Kv + c_M * self.Mv + c_C * self.Cv
+        # Dynamic settings (c_M > 0) make A_v positive definite: the vehicle block is eliminated
+        # once (its inverse applied to all rows), leaving a small system over the active rows per
+        # step. The static setting keeps the vehicle's rigid-body modes and uses the saddle form.
+        try:
+            factor = sla.cho_factor(self.Av)
+        except sla.LinAlgError:
+            self._Av_inv_Rt = None
+        else:
+            Rt = self.interaction.vehicle_rows.T
+            self._Av_inv = sla.cho_solve(factor, np.eye(self.n_v))
+            self._Av_inv_Rt = self._Av_inv @ Rt
+            self._H = self.interaction.vehicle_rows @ self._Av_inv_Rt
         self._configured = key
 
     def slave(self, q: np.ndarray, track_values: np.ndarray, r: np.ndarray, rows: Rows, constraints: np.ndarray) -> np.ndarray:
@@ -116,11 +143,16 @@ class CoupledSystem:
         """
         if constraints.size == 0:
             return q
-        Rv = rows.vehicle[constraints]
-        residual = Rv @ q + track_values[constraints] + (rows.known @ r)[constraints]
-        minv = 1.0 / np.diag(self.Mv)
-        G = (Rv * minv) @ Rv.T
-        return q - minv * (Rv.T @ np.linalg.solve(G, residual))
+        key = constraints.tobytes()
+        projector = self._slave_cache.get(key)
+        if projector is None:
+            Rv = rows.vehicle[constraints]
+            minv = 1.0 / np.diag(self.Mv)
+            G = (Rv * minv) @ Rv.T
+            projector = (Rv, (minv[:, None] * Rv.T) @ np.linalg.inv(G), rows.known[constraints])
+            self._slave_cache[key] = projector
+        Rv, P, known = projector
+        return q - P @ (Rv @ q + track_values[constraints] + known @ r)
 
     def convective_values(self, rows: Rows, s: np.ndarray, sd: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Track parts of the rows' first and second time derivative from the contact point's motion
@@ -152,13 +184,29 @@ class CoupledSystem:
         comb = rows.combination[active]
         Rv = rows.vehicle[active]
         gram = comb @ rows.basis.gram() @ comb.T
+        c_rows = c - comb @ rows.basis.inverse_dot(b_s)
+        if vehicle_extra is None and self._Av_inv_Rt is not None:
+            # Schur complement on the rows: (R_v A_v^-1 R_v^T + G + D) z = R_v A_v^-1 b_v - c'.
+            Y = self._Av_inv_Rt[:, active]
+            S = self._H[np.ix_(active, active)] + gram
+            S.flat[:: active.size + 1] += inverse_weights
+            q0 = self._Av_inv @ b_v
+            rhs = Rv @ q0 - c_rows
+            d = 1.0 / np.sqrt(np.abs(np.diag(S)))
+            try:
+                z = d * np.linalg.solve(S * d[:, None] * d[None, :], rhs * d)
+            except np.linalg.LinAlgError:
+                raise ParameterError("the contact rows are linearly dependent (coupled effective matrix singular)") from None
+            q = q0 - Y @ z
+            s = self.op.solve(b_s - rows.basis.transpose(comb.T @ z))
+            return q, s, z
         n_v, n_a = self.n_v, active.size
         big = np.empty((n_v + n_a, n_v + n_a))
         big[:n_v, :n_v] = self.Av if vehicle_extra is None else self.Av + vehicle_extra
         big[:n_v, n_v:] = Rv.T
         big[n_v:, :n_v] = Rv
         big[n_v:, n_v:] = -(gram + np.diag(inverse_weights))
-        rhs = np.concatenate([b_v, c - comb @ rows.basis.inverse_dot(b_s)])
+        rhs = np.concatenate([b_v, c_rows])
         # Symmetric diagonal scaling: the vehicle block is ~1e13 (mass / dt^2), the row block
         # ~1e-8 (compliances); scaled, the saddle system is well conditioned.
         scale = 1.0 / np.sqrt(np.maximum(np.abs(np.diag(big)), 1e-300))

@@ -18,8 +18,10 @@ from __future__ import annotations
 
 import numpy as np
 import scipy.linalg as sla
+import scipy.sparse as sparse
 import scipy.sparse.csgraph as csgraph
 import scipy.sparse.linalg as spla
+from scipy.linalg import lapack
 
 from vtiss.errors import ParameterError
 
@@ -44,6 +46,8 @@ class SparseTrack:
         self.track = track
         self.M, self.C, self.K = track.M.tocsr(), track.C.tocsr(), track.K.tocsr()
         self.n = track.n_dof
+        # [M C K] side by side: M a + C b + K c in one sparse product (one call per step).
+        self._MCK = sparse.hstack([self.M, self.C, self.K]).tocsr()
         self.rail = rail_dofs(track)
         self._rail_pos = -np.ones(self.n, dtype=int)
         self._rail_pos[self.rail] = np.arange(self.rail.size)
@@ -57,14 +61,18 @@ class SparseTrack:
         if self._coeffs == coeffs:
             return
         A = (c_K * self.K + c_M * self.M + c_C * self.C).tocsr()[self._perm][:, self._perm].tocoo()
-        bandwidth = int(np.max(np.abs(A.row - A.col)))
-        banded = np.zeros((bandwidth + 1, self.n))
-        upper = A.col >= A.row
-        banded[bandwidth - (A.col[upper] - A.row[upper]), A.col[upper]] = A.data[upper]
-        try:
-            self._chol = sla.cholesky_banded(banded, lower=False)
-        except sla.LinAlgError:
-            raise ParameterError("the track's effective matrix is not positive definite (check the track parameters)") from None
+        kd = int(np.max(np.abs(A.row - A.col)))
+        lower = A.row >= A.col
+        band_lower = np.zeros((kd + 1, self.n))
+        band_lower[A.row[lower] - A.col[lower], A.col[lower]] = A.data[lower]
+        # Factorise in lower storage: OpenBLAS's threaded upper-storage dpbtrf takes ~10 s here on
+        # two cores against ~1 ms for the lower one. Solves use the upper form (~15 % faster).
+        factor, info = lapack.dpbtrf(band_lower, lower=1)
+        if info != 0:
+            raise ParameterError("the track's effective matrix is not positive definite (check the track parameters)")
+        self._chol = np.zeros_like(factor)
+        for k in range(kd + 1):
+            self._chol[kd - k, k:] = factor[k, : self.n - k]
         P = np.zeros((self.n, self.rail.size))
         P[self.rail, np.arange(self.rail.size)] = 1.0
         # Rows of F^T = (A^-1 P)^T: the response of every track DOF to a unit load on each rail DOF.
@@ -82,8 +90,15 @@ class SparseTrack:
     def mul(self, which: str, s: np.ndarray) -> np.ndarray:
         return {"M": self.M, "C": self.C, "K": self.K}[which] @ s
 
+    def combine(self, a_M: np.ndarray, a_C: np.ndarray, a_K: np.ndarray) -> np.ndarray:
+        """M a_M + C a_C + K a_K."""
+        return self._MCK @ np.concatenate([a_M, a_C, a_K])
+
     def solve(self, b: np.ndarray) -> np.ndarray:
-        x = sla.cho_solve_banded((self._chol, False), b[self._perm], check_finite=False)
+        # LAPACK directly: scipy's cho_solve_banded wrapper costs ~3x the solve itself here.
+        x, info = lapack.dpbtrs(self._chol, b[self._perm], lower=0)
+        if info != 0:
+            raise ParameterError(f"banded track solve failed (LAPACK info = {info})")
         return x[self._inv_perm]
 
     def prepare(self, dofs: np.ndarray, weights: np.ndarray) -> "_SparseRows":
@@ -153,6 +168,9 @@ class ModalTrack:
             return s
         return (self.damping if which == "C" else self.omega2) * s
 
+    def combine(self, a_M: np.ndarray, a_C: np.ndarray, a_K: np.ndarray) -> np.ndarray:
+        return a_M + self.damping * a_C + self.omega2 * a_K
+
     def solve(self, b: np.ndarray) -> np.ndarray:
         return b / self._d
 
@@ -180,21 +198,24 @@ class _SparseRows:
     def __init__(self, op: SparseTrack, dofs, cached, weights):
         self.op, self.dofs, self.w = op, dofs, weights
         self.pos, self._Ft_block, self._S_block = cached
+        self._S_flat = self._S_block.reshape(self.w.size, self.w.size)
 
     def dot(self, s: np.ndarray) -> np.ndarray:
-        return np.sum(self.w * s[self.dofs], axis=-1)
+        """Row values of a track vector (n,) or of several stacked as columns (n, k)."""
+        return np.einsum("bk,bk...->b...", self.w, s[self.dofs])
 
     def gram(self) -> np.ndarray:
-        return np.einsum("ak,akbl,bl->ab", self.w, self._S_block, self.w, optimize=True)
+        n_b = self.w.shape[0]
+        wf = self.w.ravel()
+        # Element-wise rather than einsum(optimize=True), whose path search costs more than the product.
+        return (self._S_flat * wf[:, None] * wf[None, :]).reshape(n_b, 4, n_b, 4).sum(axis=(1, 3))
 
     def inverse_dot(self, b: np.ndarray) -> np.ndarray:
         """r_b . A^-1 b without a solve, from the precomputed rows of F^T = (A^-1 P)^T."""
         return np.einsum("bk,bk->b", self.w, self._Ft_block @ b)
 
     def transpose(self, z: np.ndarray) -> np.ndarray:
-        out = np.zeros(self.op.n)
-        np.add.at(out, self.dofs.ravel(), (self.w * z[:, None]).ravel())
-        return out
+        return np.bincount(self.dofs.ravel(), (self.w * z[:, None]).ravel(), minlength=self.op.n)
 
 
 class _ModalRows:
