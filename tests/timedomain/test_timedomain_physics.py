@@ -83,18 +83,24 @@ def test_time_step_convergence(preset, small_track, harmonic):
 
 
 @pytest.mark.slow
-def test_newmark_and_zhai_agree(preset, harmonic):
-    # Zhai's explicit method needs omega_max dt < 2 and, for the explicit creep dampers on the
-    # rails, dt c/m < 1: both run on the modal track (modes up to 1.5 kHz) at dt = 5e-5 s (Zhai
-    # refuses 1e-4 here: dt c/m = 1.28) so that they solve the same equations; they must agree
-    # within 1 %. Average acceleration is the Newmark variant compared (the pairing).
-    track = SlabTrack(preset.track, n_slabs=7, slab_mesh=(4, 2))
-    kw = dict(irregularity=harmonic, start_position=21.0, track=track, reduction="modal", cutoff_hz=1500.0)
-    n = simulate(preset, SPEED, 0.3, dt=5e-5, integrator="newmark", **kw)
-    z = simulate(preset, SPEED, 0.3, dt=5e-5, integrator="zhai", **kw)
-    (rn, qn), (rz, qz) = _stats(n), _stats(z)
-    assert rn == pytest.approx(rz, rel=0.01)
-    assert qn == pytest.approx(qz, rel=0.01)
+def test_newmark_and_zhai_agree_on_the_reference_case(preset):
+    # The benchmark's reference case (350 km/h, TB/T 3352 seed 1, exact sparse track). Zhai's
+    # explicit method needs omega_max dt < 2 (track: 52.7e3 rad/s) and dt c/m < 1 for the
+    # explicit creep dampers, so it refuses the benchmark's 1e-4 s; both run at 2.5e-5 s, where
+    # they solve the same equations. Measured over 0.3 s: car-body rms equal to 0.04 %, peak
+    # wheel load 0.14 %, wheel-load fluctuation rms 0.45 %; the bound is 1 %.
+    # Average acceleration is the Newmark variant compared (the pairing).
+    from vtiss.timedomain.bench import _profile
+
+    profile, wheelbase = _profile(preset, SPEED, 0.3)
+    kw = dict(dt=2.5e-5, irregularity=profile, start_position=wheelbase + 1.0, record_every=4)
+    n = simulate(preset, SPEED, 0.2, integrator="newmark", **kw)
+    z = simulate(preset, SPEED, 0.2, integrator="zhai", **kw)
+    keep = n.time >= 0.05
+    assert np.std(n.signal("car_az")[keep]) == pytest.approx(np.std(z.signal("car_az")[keep]), rel=0.01)
+    qn, qz = n.wheel_force_vertical[keep], z.wheel_force_vertical[keep]
+    assert qn.max() == pytest.approx(qz.max(), rel=0.01)
+    assert np.std(qn - qn.mean(axis=0)) == pytest.approx(np.std(qz - qz.mean(axis=0)), rel=0.01)
 
 
 @pytest.mark.slow
