@@ -1,26 +1,42 @@
-"""Reduction of the track for dense tools: interpolatory (rational Krylov) projection.
+"""Reduction of the track for dense tools: output-driven tangential interpolation.
 
 The vehicle's 30 DOFs are kept exactly; only the track coordinates are projected,
 x_track = V eta, with V real and orthonormal (Galerkin: M_r = T^T M T etc., T = diag(I, V)).
 
-Why this basis and not Craig-Bampton. The track sees the vehicle and the irregularity only
-through the WRI element, i.e. through 8 interpolated rail quantities per wheelset (Lz, Rz, Ly, Ry,
-Ln, Rn, Lx, Rx of :data:`vtiss.dofs.WRI_KINEMATICS`): 96 rail DOFs are touched but the coupling
-has rank 32. Craig-Bampton with those 96 DOFs as the boundary spends 96 x 2 states on constraint
-modes and leaves few for the fixed-interface modes; measured on the huo-dai-2019 window
-(9 slabs) with 150 fixed-interface modes (cutoff 180 Hz, 552 states) its error was still
-~80 % for vehicle outputs below 200 Hz and ~120 % for rail displacements near 500 Hz (see
-docs/frequency.md). The wheel-rail force is a small difference of large terms (the wheelset
-mass times the rail's and the irregularity's accelerations, no contact spring), so it needs the
-rail motion to a few parts in 10^4.
+Why this method. The coupled M, C and K are symmetric (the creep damping C/V and the WRI terms
+included; measured asymmetry ~1e-14 of the largest entry), so Z(s) = K + sC + s^2 M is complex
+symmetric and a Galerkin projection is also a Petrov-Galerkin projection with the *output*
+(adjoint) directions: the solution of Z(s)^T w = y_o(s)^T is the response to the output row
+y_o(s) used as a load, Z(s)^-1 y_o(s)^T. Hence (Beattie & Gugercin's interpolation conditions
+for structured systems, F(s) and Y(s) polynomial here):
 
-Interpolatory basis instead: at a frequency f_k the exact coupled response to the 16 inputs is
-X(f_k) = Z(j w_k)^-1 F(j w_k); putting its track part (real and imaginary parts) into V makes the
-reduced model reproduce the full one *exactly* at f_k, for every output (a Galerkin solution is
-exact when the exact solution lies in the trial space). Points are chosen greedily where the
-residual of the full equations, ``||Z T q_r - F|| / ||F||`` (one sparse product per frequency, no
-factorisation), is largest on a grid up to ``fmax``, until the state budget is used. The error
-against the exact sparse FRF is then *measured* (:func:`measure_error`, the benchmark).
+* a *dual* vector, the track part of Z(s_k)^-1 y_o(s_k)^T, in V makes output o of the reduced
+  model exact at s_k for all 16 inputs (the whole FRF row);
+* a *primal* vector, the track part of Z(s_k)^-1 F(s_k) r, makes every output exact at s_k for
+  the input direction r, and with both the derivative dH/ds matches too (Hermite);
+* M_r, C_r, K_r stay symmetric, M_r > 0, C_r, K_r >= 0: the reduced model is stable and a
+  physical second-order system (used by :mod:`vtiss.frequency.statespace` and the modes).
+
+The track sees vehicle and irregularity only through the WRI element (8 interpolated rail
+quantities per wheelset, a rank-32 coupling); every dual and primal vector lies in the span of
+the track's responses to those 32 interface loads. Putting whole blocks into V (the previous
+version: real and imaginary parts of the response to all 16 inputs at each greedily chosen
+frequency, ~32 vectors a point) spends the budget on directions few outputs need; the measured
+weak spot was the wheelsets' longitudinal and yaw accelerations at 150-200 Hz, where they are
+~2e-3 of their own peak and depend on the rail's longitudinal motion at the contact (a small
+difference again): 3833 % at 400 states on the 9-slab window. So the basis is built
+*tangentially, driven by the measured output error*: the exact FRF is computed once on a
+selection grid (one sparse factorisation per grid frequency); at every step the reduced FRF is
+evaluated on the grid, the error is measured exactly as :func:`measure_error` does (relative,
+floored 60 dB below each output's peak, in the acceptance bands: vehicle outputs to
+``fmax_vehicle``, forces and rail displacements to ``fmax``), and for the worst (output,
+frequency) pair of each output group the dual vector of that output and the primal vector in
+the input direction of its error are added (4 real vectors per pair). Tried and measured
+(docs/frequency.md): Craig-Bampton (170 %), whole-block rational Krylov (the previous method),
+POD of frequency snapshots (plain and output-weighted) and POD + this greedy.
+
+The static point (1e-3 Hz; Z(0) is singular) is always put in whole: the model is exact there
+for every input and output (``exact_points_hz``).
 """
 
 from __future__ import annotations
@@ -55,12 +71,19 @@ class ReducedSystem:
     basis : ndarray (n_track_full, n_track_reduced)
         V, orthonormal columns.
     points_hz : tuple of float
-        Expansion points. The reduced model is exact at each, except the last when its
-        directions were truncated to fit the state budget (``last_point_truncated``).
+        Expansion frequencies (sorted, distinct): the static point and every frequency where a
+        tangential pair was added.
     residual : float
-        Largest relative residual on the selection grid after the last point.
+        Largest estimated error (the :func:`measure_error` measure) on the selection grid for
+        the returned model; ``nan`` when the model was not built by :func:`reduce_track`.
     full : SecondOrderSystem
         The sparse model it was reduced from.
+    last_point_truncated : bool
+        The last vectors were cut to fit the state budget (the static block, or the last pair).
+    interpolation : tuple of (f_hz, output, input_direction)
+        The tangential pairs, in the order added: the reduced FRF row of ``output`` and the
+        reduced FRF times ``input_direction`` (16 complex weights of the rail inputs) equal the
+        full ones at ``f_hz`` (the last entry excepted if ``last_point_truncated``).
     """
 
     system: SecondOrderSystem
@@ -69,11 +92,19 @@ class ReducedSystem:
     residual: float
     full: SecondOrderSystem
     last_point_truncated: bool = False
+    interpolation: tuple = ()
 
     @property
     def exact_points_hz(self) -> tuple:
-        """Expansion points whose whole response is in the basis (the model is exact there)."""
-        return self.points_hz[:-1] if self.last_point_truncated else self.points_hz
+        """Points whose whole response (all inputs) is in the basis: the model is exact there."""
+        if self.last_point_truncated and not self.interpolation:
+            return ()
+        return (STATIC_POINT_HZ,) if STATIC_POINT_HZ in self.points_hz else ()
+
+    @property
+    def exact_pairs(self) -> tuple:
+        """The :attr:`interpolation` pairs that are exact (not truncated)."""
+        return self.interpolation[:-1] if self.last_point_truncated else self.interpolation
 
     @property
     def n_states(self) -> int:
@@ -86,11 +117,18 @@ class ReducedSystem:
         return np.concatenate([q[:nv], self.basis @ q[nv:]], axis=0)
 
 
+def _factor(full: SecondOrderSystem, f_hz: float):
+    s = 2j * np.pi * f_hz
+    return splu(sparse.csc_matrix(full.K + s * full.C + (s * s) * full.M, dtype=complex))
+
+
+def _poly(mats, s):
+    return mats[0] + s * mats[1] + (s * s) * mats[2]
+
+
 def _exact_track_response(full: SecondOrderSystem, f_hz: float) -> np.ndarray:
     s = 2j * np.pi * f_hz
-    Z = sparse.csc_matrix(full.K + s * full.C + (s * s) * full.M, dtype=complex)
-    F = full.F[0] + s * full.F[1] + (s * s) * full.F[2]
-    X = splu(Z).solve(F.astype(complex))[full.n_vehicle :]
+    X = _factor(full, f_hz).solve(_poly(full.F, s).astype(complex))[full.n_vehicle :]
     return np.hstack([X.real, X.imag])
 
 
@@ -141,42 +179,35 @@ def project(full: SecondOrderSystem, basis: np.ndarray) -> SecondOrderSystem:
     )
 
 
-def _residual(full: SecondOrderSystem, reduced: SecondOrderSystem, basis: np.ndarray, f_hz: np.ndarray) -> np.ndarray:
-    """Relative residual ||Z(s) T q_r - F(s)||_F / ||F(s)||_F of the full equations, per frequency."""
-    nv = full.n_vehicle
-    out = np.empty(f_hz.size)
-    for k, fk in enumerate(f_hz):
-        s = 2j * np.pi * fk
-        Zr = reduced.K + s * reduced.C + (s * s) * reduced.M
-        Fr = reduced.F[0] + s * reduced.F[1] + (s * s) * reduced.F[2]
-        q = sla.solve(Zr, Fr.astype(complex))
-        x = np.concatenate([q[:nv], basis @ q[nv:]])
-        F = full.F[0] + s * full.F[1] + (s * s) * full.F[2]
-        r = full.K @ x + s * (full.C @ x) + (s * s) * (full.M @ x) - F
-        out[k] = np.linalg.norm(r) / np.linalg.norm(F)
-    return out
+def _relative_error(H: np.ndarray, Hr: np.ndarray, floor: np.ndarray) -> np.ndarray:
+    """(p, n_f) error of :func:`measure_error`: row norm over the inputs, floored."""
+    return np.linalg.norm(Hr - H, axis=1) / np.maximum(np.maximum(np.linalg.norm(H, axis=1), floor), 1e-300)
 
 
-def reduce_track(full: SecondOrderSystem, fmax: float = 500.0, max_states: int = 400, residual_tolerance: float = 1e-6,
-                 grid_points: int = 80, deflation: float = 1e-3) -> ReducedSystem:
-    """Interpolatory reduction of the track of a frozen model.
+def reduce_track(full: SecondOrderSystem, fmax: float = 500.0, max_states: int = 400, tolerance: float = 1e-4,
+                 grid_points: int = 100, deflation: float = 1e-8, fmax_vehicle: float = 200.0) -> ReducedSystem:
+    """Output-driven tangential interpolation of the track of a frozen model (module docstring).
 
     Parameters
     ----------
     full : SecondOrderSystem
         Sparse frozen model (:func:`vtiss.frequency.frozen.frozen`).
     fmax : float
-        Highest frequency of interest, Hz; points are chosen on a grid up to ``1.05 fmax``.
+        Band of the wheel-rail forces and rail displacements, Hz; the selection grid runs to
+        ``1.05 fmax``.
     max_states : int
-        State budget (2 x DOFs) of the result; a point is added only if it fits.
-    residual_tolerance : float
-        Stop when the largest relative residual on the grid is below this.
+        State budget (2 x DOFs) of the result.
+    tolerance : float
+        Stop when the estimated error on the grid is below this.
     grid_points : int
-        Size of the selection grid (linear in f from 0.5 Hz).
+        Size of the selection grid (linear in f from 0.5 Hz); the exact FRF is computed there
+        once (one sparse factorisation per point).
     deflation : float
-        New directions whose singular value (of the unit-normalised remainder after projecting out
-        the basis) is below this are dropped. 1e-3 keeps the budget for more expansion points
-        and measured better than 1e-9 at 400 states (docs/frequency.md).
+        A new vector whose remainder after projecting out the basis is below this (relative) is
+        not added; its (output, frequency) pair is then not picked again.
+    fmax_vehicle : float
+        Band of the vehicle outputs, Hz (the acceptance band, 200 Hz); ``min(fmax_vehicle, fmax)``
+        is used. Above it vehicle outputs do not drive the selection.
 
     Returns
     -------
@@ -185,34 +216,64 @@ def reduce_track(full: SecondOrderSystem, fmax: float = 500.0, max_states: int =
     if not sparse.issparse(full.M):
         raise ParameterError("reduce_track: give the sparse frozen model (vtiss.frequency.frozen)")
     fmax = float(check_frequencies(fmax)[0])
+    fmax_vehicle = min(float(check_frequencies(fmax_vehicle)[0]), fmax)
     if int(max_states) != max_states or max_states < 2 * full.n_vehicle + 2:
         raise ParameterError(f"max_states = {max_states!r}: must be a whole number > {2 * full.n_vehicle} (the vehicle alone needs {2 * full.n_vehicle})")
+    nv = full.n_vehicle
+    budget = max_states // 2 - nv
     grid = np.linspace(0.5, 1.05 * fmax, int(grid_points))
-    budget = max_states // 2 - full.n_vehicle
+    groups = np.array(full.groups)
+    band = np.where(groups[:, None] == VEHICLE_GROUP, grid[None, :] <= 1.05 * fmax_vehicle, grid[None, :] <= 1.05 * fmax)
+    H = frequency_response(full, grid)
+    floor = ERROR_FLOOR * np.linalg.norm(H, axis=1).max(axis=1, keepdims=True)
+    Y = [sparse.csr_matrix(m) for m in full.Y]
+
     basis = _extend(None, _exact_track_response(full, STATIC_POINT_HZ), deflation)
-    points = [STATIC_POINT_HZ]
     truncated = basis.shape[1] > budget
-    if truncated:
-        basis = basis[:, :budget]
-    reduced = project(full, basis)
-    residual = _residual(full, reduced, basis, grid)
-    while residual.max() > residual_tolerance:
-        f_next = float(grid[np.argmax(residual)])
-        candidate = _extend(basis, _exact_track_response(full, f_next), deflation)
-        if candidate.shape[1] == basis.shape[1]:
-            break
-        # Fill the budget: the new directions come strongest first (SVD order), so truncating
-        # keeps the most important part of the last point's response.
-        truncated = candidate.shape[1] > budget
-        candidate = candidate[:, :budget]
-        basis, points = candidate, points + [f_next]
-        if basis.shape[1] == budget:
-            reduced = project(full, basis)
-            residual = _residual(full, reduced, basis, grid)
-            break
+    basis = basis[:, :budget]
+    pairs, points = [], {STATIC_POINT_HZ}
+    done = np.zeros(band.shape, dtype=bool)  # pairs whose vectors were already in the basis
+    lu_cache: dict = {}
+    while True:
         reduced = project(full, basis)
-        residual = _residual(full, reduced, basis, grid)
-    return ReducedSystem(reduced, basis, tuple(points), float(residual.max()), full, truncated)
+        Hr = frequency_response(reduced, grid)
+        err = np.where(band & ~done, _relative_error(H, Hr, floor), 0.0)
+        estimate = float(np.where(band, _relative_error(H, Hr, floor), 0.0).max())
+        if basis.shape[1] >= budget or estimate <= tolerance or not err.any():
+            break
+        picks = []
+        for g in (VEHICLE_GROUP, FORCE_GROUP, RAIL_GROUP):
+            rows = np.flatnonzero(groups == g)
+            if rows.size == 0:
+                continue
+            o, k = np.unravel_index(np.argmax(err[rows]), (rows.size, grid.size))
+            if err[rows[o], k] > tolerance:
+                picks.append((int(rows[o]), int(k)))
+        if not picks:
+            break
+        added = False
+        for o, k in picks:
+            if basis.shape[1] >= budget:
+                break
+            if k not in lu_cache:
+                if len(lu_cache) > 6:
+                    lu_cache.pop(next(iter(lu_cache)))
+                lu_cache[k] = _factor(full, grid[k])
+            lu, s = lu_cache[k], 2j * np.pi * grid[k]
+            dual = lu.solve(np.asarray(_poly([m[o] for m in Y], s).toarray()).ravel().astype(complex))[nv:]
+            e = Hr[o, :, k] - H[o, :, k]
+            r = np.conj(e) / np.linalg.norm(e)
+            primal = lu.solve((_poly(full.F, s) @ r).astype(complex))[nv:]
+            new = _extend(basis, np.column_stack([dual.real, dual.imag, primal.real, primal.imag]), deflation)
+            done[o, k] = True
+            if new.shape[1] == basis.shape[1]:
+                continue
+            truncated = new.shape[1] > budget
+            basis = new[:, :budget]
+            pairs.append((float(grid[k]), full.outputs[o], r))
+            points.add(float(grid[k]))
+            added = True
+    return ReducedSystem(reduced, basis, tuple(sorted(points)), estimate, full, truncated, tuple(pairs))
 
 
 def measure_error(reduced: ReducedSystem, f_hz, reference: np.ndarray | None = None) -> dict:

@@ -45,15 +45,6 @@ class StepInputs:
     front: float
 
 
-def _row_setup(system, rows, active_constraints, active_creep, active_spring):
-    """Indices of participating rows by kind."""
-    g = system.groups
-    cons = np.arange(g["constraint"].start, g["constraint"].stop)[active_constraints]
-    creep = np.arange(g["creep"].start, g["creep"].stop)[active_creep]
-    grav = np.arange(g["gravitational"].start, g["gravitational"].stop)[active_spring]
-    return cons, creep, grav
-
-
 class Newmark:
     """Newmark-beta (default: average acceleration, beta = 1/4, gamma = 1/2; unconditionally stable).
 
@@ -103,8 +94,7 @@ class Newmark:
             b_s = op.combine(cM * u_s, alpha * state.sd - p * w_s, alpha * state.s) + alpha * state.extra["track_contact"]
         else:
             b_s = op.combine(cM * u_s, -p * w_s, np.zeros_like(u_s))
-        cons, creep, grav = _row_setup(system, rows, *contact)
-        active = np.concatenate([cons, creep, grav])
+        cons, creep, grav, active = system.active_rows(*contact)
         w = system.row_weights
         inv_w = np.concatenate([np.zeros(cons.size), 1.0 / (p * w[creep] * a_coef), 1.0 / (p * w[grav])])
         known_r = rows.known @ inputs.r
@@ -205,7 +195,7 @@ class Zhai:
         qd = state.qd + dt * ((1 + phi) * state.qdd - phi * qdd_prev)
         sd = state.sd + dt * ((1 + phi) * state.sdd - phi * sdd_prev)
         op = system.op
-        cons, creep, grav = _row_setup(system, rows, *contact)
+        cons, creep, grav, _ = system.active_rows(*contact)
         w = system.row_weights
         values_u = rows.values(q, s, inputs.r)
         values_v = rows.vehicle @ qd + rows.track_values(sd) + rows.known @ inputs.rd
@@ -219,7 +209,7 @@ class Zhai:
         # R a + R_k r'' + (convective terms of the moving contact point) = 0.
         c = -(rows.known[cons] @ inputs.rdd)
         if contact_convective(system):
-            c = c - system.convective_values(rows, s, sd)[1][cons]
+            c = c - rows.kinematics(s, sd, np.zeros_like(s), system.speed)[2][cons]
         qdd, sdd, z = system.solve(b_q, b_s, rows, cons, np.zeros(cons.size), c)
         forces[cons] = z
         new = State(state.t + dt, q, s, qd, sd, qdd, sdd, forces)

@@ -91,13 +91,19 @@ def decay_length(params: Parameters) -> float:
     return 4.6 / beta
 
 
+_MASKS: dict = {}
+
+
 def _contact_masks(system, wheel_contact: np.ndarray):
     """(constraint, creep, gravitational) row masks from the per-wheel contact state (4, 2)."""
     consistent = system.interaction.consistent
-    cons = wheel_contact.ravel() if consistent else wheel_contact.all(axis=1)
-    creep = np.repeat(wheel_contact, 2, axis=1)[:, [0, 2, 1, 3]].ravel()  # x L, x R, y L, y R
-    grav = wheel_contact.all(axis=1)
-    return cons, creep, grav
+    key = (consistent, wheel_contact.tobytes())
+    found = _MASKS.get(key)
+    if found is None:
+        cons = wheel_contact.ravel() if consistent else wheel_contact.all(axis=1)
+        creep = np.repeat(wheel_contact, 2, axis=1)[:, [0, 2, 1, 3]].ravel()  # x L, x R, y L, y R
+        found = _MASKS[key] = (cons.copy(), creep, wheel_contact.all(axis=1))
+    return found
 
 
 def _static_state(system, front, r0):
@@ -375,7 +381,7 @@ def simulate(
         flips = np.zeros((4, 2), dtype=int)
         for _attempt in range(12):
             masks = _contact_masks(system, wheel_contact)
-            new = solver.step(system, _slaved(system, state, slave_rows, *r_prev, masks[0]), dt, inputs_n, masks, rows)
+            new = solver.step(system, _slaved(system, state, slave_rows, *r_prev, system.active_rows(*masks)[0]), dt, inputs_n, masks, rows)
             before = wheel_contact.copy()
             if not _update_contact(system, new, rows, inputs_n, wheel_contact):
                 break
@@ -387,7 +393,7 @@ def simulate(
             if np.any(cycling & wheel_contact):
                 wheel_contact[cycling] = False
                 masks = _contact_masks(system, wheel_contact)
-                new = solver.step(system, _slaved(system, state, slave_rows, *r_prev, masks[0]), dt, inputs_n, masks, rows)
+                new = solver.step(system, _slaved(system, state, slave_rows, *r_prev, system.active_rows(*masks)[0]), dt, inputs_n, masks, rows)
                 break
         else:
             raise SimulationError(f"t = {t_new:.6f} s: the contact state did not settle in 12 iterations")
@@ -450,15 +456,14 @@ def simulate(
     )
 
 
-def _slaved(system, state: State, rows, r, rd, rdd, constraint_mask) -> State:
+def _slaved(system, state: State, rows, r, rd, rdd, cons: np.ndarray) -> State:
     """State with the contact wheels' heights, rates and accelerations taken from the rails at the new position.
 
     With ``system.convective`` (default) the wheel follows the rail surface under a contact point
     that moves at V: z' = N W' + V N' W and z'' = N W'' + 2 V N' W' + V^2 N'' W. Without it (the
-    seed's elimination with matrices updated per step) the V terms are dropped.
+    seed's elimination with matrices updated per step) the V terms are dropped. ``cons``: the
+    active constraint rows.
     """
-    g = system.groups
-    cons = np.arange(g["constraint"].start, g["constraint"].stop)[constraint_mask]
     t0, t1, t2 = rows.kinematics(state.s, state.sd, state.sdd, system.speed, system.convective)
     return State(state.t, system.slave(state.q, t0, r, rows, cons), state.s, system.slave(state.qd, t1, rd, rows, cons),
                  state.sd, system.slave(state.qdd, t2, rdd, rows, cons), state.sdd, state.forces, state.extra)

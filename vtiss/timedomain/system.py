@@ -99,6 +99,7 @@ class CoupledSystem:
         self.row_kind[self.groups["gravitational"]] = 2
         self._configured = None
         self._slave_cache = {}
+        self._row_sets = {}
 
     @property
     def wheelbase(self) -> float:
@@ -111,6 +112,19 @@ class CoupledSystem:
         if derivatives:
             rows.basis_d1, rows.basis_d2 = self.op.prepare(dofs, weights[1]), self.op.prepare(dofs, weights[2])
         return rows
+
+    def active_rows(self, constraint_mask: np.ndarray, creep_mask: np.ndarray, spring_mask: np.ndarray):
+        """Row indices (constraint, creep, gravitational, all three) of a contact state, given as
+        boolean masks per group; cached, since the contact state rarely changes."""
+        key = (constraint_mask.tobytes(), creep_mask.tobytes(), spring_mask.tobytes())
+        found = self._row_sets.get(key)
+        if found is None:
+            g = self.groups
+            cons = np.arange(g["constraint"].start, g["constraint"].stop)[constraint_mask]
+            creep = np.arange(g["creep"].start, g["creep"].stop)[creep_mask]
+            grav = np.arange(g["gravitational"].start, g["gravitational"].stop)[spring_mask]
+            found = self._row_sets[key] = (cons, creep, grav, np.concatenate([cons, creep, grav]))
+        return found
 
     def configure(self, c_K: float, c_M: float, c_C: float) -> None:
         """Fix the effective-matrix coefficients; the track operator precomputes its inverse."""
@@ -131,6 +145,7 @@ class CoupledSystem:
             self._Av_inv = sla.cho_solve(factor, np.eye(self.n_v))
             self._Av_inv_Rt = self._Av_inv @ Rt
             self._H = self.interaction.vehicle_rows @ self._Av_inv_Rt
+        self._active_cache = {}
         self._configured = key
 
     def slave(self, q: np.ndarray, track_values: np.ndarray, r: np.ndarray, rows: Rows, constraints: np.ndarray) -> np.ndarray:
@@ -154,15 +169,6 @@ class CoupledSystem:
         Rv, P, known = projector
         return q - P @ (Rv @ q + track_values[constraints] + known @ r)
 
-    def convective_values(self, rows: Rows, s: np.ndarray, sd: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Track parts of the rows' first and second time derivative from the contact point's motion
-        along the rail (d zeta/dt = V): V R' s, and 2 V R' s' + V^2 R'' s."""
-        V = self.speed
-        d1s = rows.combination @ rows.basis_d1.dot(s)
-        d1sd = rows.combination @ rows.basis_d1.dot(sd)
-        d2s = rows.combination @ rows.basis_d2.dot(s)
-        return V * d1s, 2 * V * d1sd + V * V * d2s
-
     def solve(self, b_v, b_s, rows: Rows, active: np.ndarray, inverse_weights: np.ndarray, c: np.ndarray, vehicle_extra=None):
         """Solve ``A u + E z = b``, ``E^T u - D z = c`` for the active rows.
 
@@ -181,14 +187,20 @@ class CoupledSystem:
         q, s, z : new vehicle coordinates, track state, and row multipliers (constraint forces
         for constraint rows, w * (row value) for spring/damper rows).
         """
-        comb = rows.combination[active]
-        Rv = rows.vehicle[active]
+        if vehicle_extra is None and self._Av_inv_Rt is not None:
+            key = active.tobytes()
+            blocks = self._active_cache.get(key)
+            if blocks is None:
+                blocks = (rows.combination[active], rows.vehicle[active], self._Av_inv_Rt[:, active], self._H[np.ix_(active, active)])
+                self._active_cache[key] = blocks
+            comb, Rv, Y, H = blocks
+        else:
+            comb, Rv = rows.combination[active], rows.vehicle[active]
         gram = comb @ rows.basis.gram() @ comb.T
         c_rows = c - comb @ rows.basis.inverse_dot(b_s)
         if vehicle_extra is None and self._Av_inv_Rt is not None:
             # Schur complement on the rows: (R_v A_v^-1 R_v^T + G + D) z = R_v A_v^-1 b_v - c'.
-            Y = self._Av_inv_Rt[:, active]
-            S = self._H[np.ix_(active, active)] + gram
+            S = H + gram
             S.flat[:: active.size + 1] += inverse_weights
             q0 = self._Av_inv @ b_v
             rhs = Rv @ q0 - c_rows
