@@ -181,7 +181,9 @@ def psd_crosscheck(params: Parameters, speed: float, duration: float = 40.0, see
         "time_domain_rms", "frequency_domain_rms", "time_domain_total_rms"}}}``: ``band_db`` is
         10 log10 of the ratio of the band-averaged PSDs (time / frequency domain) over ``band``;
         ``octave_db`` the same per octave band inside it; ``time_domain_total_rms`` is the rms of
-        the fluctuation over all frequencies (for forces it includes the fastener-passing content).
+        the fluctuation over all frequencies (for forces it includes the fastener-passing content);
+        ``*_validity_rms`` the same over the spectrum's validity band, and
+        ``time_domain_above_validity_rms`` what the time domain has above it.
     """
     from vtiss.frequency.psd import check_band_hz, output_psd
     from vtiss.irregularity import COMPONENTS, generate_profile, get_spectrum
@@ -223,6 +225,12 @@ def psd_crosscheck(params: Parameters, speed: float, duration: float = 40.0, see
             "time_domain_rms": float(np.sqrt(band_mean(f_td, p_td, *band) * (band[1] - band[0]))),
             "frequency_domain_rms": float(np.sqrt(band_mean(f_fd, p_fd, *band) * (band[1] - band[0]))),
             "time_domain_total_rms": float(np.std(y)),
+            # Over the spectrum's whole validity band, and what the time domain has above it
+            # (for forces: P2 resonance and fastener passing, absent from the frozen model).
+            "validity_band_hz": [float(f_fd[0]), float(f_fd[-1])],
+            "time_domain_validity_rms": float(np.sqrt(band_mean(f_td, p_td, f_fd[0], f_fd[-1]) * (f_fd[-1] - f_fd[0]))),
+            "frequency_domain_validity_rms": float(np.sqrt(np.trapezoid(p_fd, f_fd))),
+            "time_domain_above_validity_rms": float(np.sqrt(np.trapezoid(p_td[f_td > f_fd[-1]], f_td[f_td > f_fd[-1]]))),
             "unit": fd.units[name],
         }
     return {"band_hz": [float(band[0]), float(band[1])], "speed_m_s": speed, "duration_s": duration, "seed": seed,

@@ -50,12 +50,12 @@ class Rows:
         """Track parts of every row at displacement, rate and acceleration level for a contact point
         moving at ``speed``: R s, R s' + V R' s, R s'' + 2 V R' s' + V^2 R'' s (R', R'': zeta-derivative
         rows); the V terms only with ``convective``. One gather of the three track vectors."""
-        X = np.stack([s, sd, sdd], axis=-1)
-        t = self.combination @ self.basis.dot(X)
+        X = self.basis.gather((s, sd, sdd))
+        t = self.combination @ self.basis.apply(X)
         t0, t1, t2 = t[:, 0], t[:, 1], t[:, 2]
         if convective:
-            d1 = self.combination @ self.basis_d1.dot(X[..., :2])
-            d2 = self.combination @ self.basis_d2.dot(s)
+            d1 = self.combination @ self.basis_d1.apply(X[..., :2])
+            d2 = self.combination @ self.basis_d2.apply(X[..., :1])[:, 0]
             t1 = t1 + speed * d1[:, 0]
             t2 = t2 + 2 * speed * d1[:, 1] + speed * speed * d2
         return t0, t1, t2

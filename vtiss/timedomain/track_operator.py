@@ -204,11 +204,19 @@ class _SparseRows:
         """Row values of a track vector (n,) or of several stacked as columns (n, k)."""
         return np.einsum("bk,bk...->b...", self.w, s[self.dofs])
 
+    def gather(self, vectors) -> np.ndarray:
+        """What :meth:`apply` needs of several track vectors: their entries at the rows' DOFs."""
+        return np.stack([v[self.dofs] for v in vectors], axis=-1)
+
+    def apply(self, gathered: np.ndarray) -> np.ndarray:
+        """Row values from :meth:`gather` output (of any rows over the same DOFs), (n_b, k)."""
+        return np.einsum("bk,bkj->bj", self.w, gathered)
+
     def gram(self) -> np.ndarray:
         n_b = self.w.shape[0]
-        wf = self.w.ravel()
-        # Element-wise rather than einsum(optimize=True), whose path search costs more than the product.
-        return (self._S_flat * wf[:, None] * wf[None, :]).reshape(n_b, 4, n_b, 4).sum(axis=(1, 3))
+        # Two plain contractions: ~4x faster here than one 4-index einsum or an element-wise form.
+        half = np.einsum("xbl,bl->xb", self._S_flat.reshape(4 * n_b, n_b, 4), self.w)
+        return np.einsum("akb,ak->ab", half.reshape(n_b, 4, n_b), self.w)
 
     def inverse_dot(self, b: np.ndarray) -> np.ndarray:
         """r_b . A^-1 b without a solve, from the precomputed rows of F^T = (A^-1 P)^T."""
@@ -226,6 +234,12 @@ class _ModalRows:
 
     def dot(self, s: np.ndarray) -> np.ndarray:
         return self.rows @ s
+
+    def gather(self, vectors) -> np.ndarray:
+        return np.stack(vectors, axis=-1)
+
+    def apply(self, gathered: np.ndarray) -> np.ndarray:
+        return self.rows @ gathered
 
     def gram(self) -> np.ndarray:
         return (self.rows / self.op._d) @ self.rows.T
