@@ -506,14 +506,17 @@ def _update_contact(system, state, rows, inputs, wheel_contact) -> bool:
     """Release tensile contacts and restore penetrating wheels; True if anything changed."""
     g = system.groups
     forces = state.forces[g["constraint"]]
-    gap_rows = rows.values(state.q, state.s, inputs.r)[g["constraint"]]
     consistent = system.interaction.consistent
     per_wheel_force = forces.reshape(4, 2) if consistent else np.repeat(forces[:, None], 2, axis=1)
-    per_wheel_gap = gap_rows.reshape(4, 2) if consistent else np.repeat(gap_rows[:, None], 2, axis=1)
     # Release tensile contacts; restore free wheels below the rail surface (Z down: a positive
-    # row value means the wheel is below it).
+    # row value means the wheel is below it). Gaps are only needed when a wheel is free.
     release = wheel_contact & (per_wheel_force < 0.0)
-    restore = ~wheel_contact & (per_wheel_gap > 0.0)
+    if wheel_contact.all():
+        restore = np.zeros_like(wheel_contact)
+    else:
+        gap_rows = rows.values(state.q, state.s, inputs.r)[g["constraint"]]
+        per_wheel_gap = gap_rows.reshape(4, 2) if consistent else np.repeat(gap_rows[:, None], 2, axis=1)
+        restore = ~wheel_contact & (per_wheel_gap > 0.0)
     changed = bool(release.any() or restore.any())
     wheel_contact[release] = False
     wheel_contact[restore] = True
