@@ -24,6 +24,8 @@ def register(subparsers) -> None:
     p.add_argument("--component", default="vertical", help="harmonic: irregularity component (default vertical)")
     p.add_argument("--duration", type=float, help="simulated time, s (default: harmonic 4, psd 40)")
     p.add_argument("--dt", type=float, default=2e-4, help="time step, s (default 2e-4)")
+    p.add_argument("--run-in", type=float, default=1.0, help="harmonic: amplitude run-in, s (default 1)")
+    p.add_argument("--settle", type=float, default=2.0, help="harmonic: start of the fitted window, s (default 2)")
     p.add_argument("--seed", type=int, default=1, help="psd: irregularity sample seed (default 1)")
     p.add_argument("--spectrum", default="china-hsr", help="psd: spectrum (default china-hsr)")
     p.add_argument("--band", type=float, nargs=2, default=[0.5, 30.0], metavar=("FMIN", "FMAX"), help="psd: band, Hz (default 0.5 30)")
@@ -39,7 +41,8 @@ def compute(args: argparse.Namespace) -> dict:
     if args.kind == "harmonic":
         outputs = tuple(args.output or DEFAULT_OUTPUTS)
         cases = [harmonic_crosscheck(params, speed, w, component=args.component, outputs=outputs,
-                                     duration=args.duration or 4.0, dt=args.dt) for w in args.wavelength]
+                                     duration=args.duration or 4.0, run_in=args.run_in, settle=args.settle, dt=args.dt)
+                 for w in args.wavelength]
         return {"kind": "harmonic", "speed_kmh": float(args.speed), "cases": cases}
     outputs = tuple(args.output or ("car_az", "bogie1_az", "ws1_Q_left"))
     out = psd_crosscheck(params, speed, duration=args.duration or 40.0, seed=args.seed, spectrum=args.spectrum,

@@ -8,8 +8,10 @@ the contact adds, at each instant, rows R (vehicle part, track part, known part)
 * creep rows (dampers C/V) and gravitational rows (springs k_g): force R^T w (R u + R_known r).
 
 One solve of ``A u + E z = b`` with ``A = c_K K + c_M M + c_C C`` eliminates the track (its
-factorisation or modal diagonal is computed once) and leaves a dense system over the vehicle
-coordinates and the active rows only (~70 unknowns), so nothing is re-assembled per step.
+factorisation or modal diagonal is computed once) and the vehicle (its dense inverse is computed
+once per integrator setting), and leaves a small dense system over the active rows only (~28
+unknowns: their Schur complement), so nothing is re-assembled per step. The static solve, whose
+vehicle block is singular (rigid-body modes), uses the saddle-point form instead.
 """
 
 from __future__ import annotations
