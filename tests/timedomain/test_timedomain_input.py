@@ -74,16 +74,17 @@ def test_cli_static(capsys, preset):
 
 def test_bench_reports_the_issue_keys_and_agreement():
     # A shortened benchmark (not timed: only its structure and the fast/baseline agreement are
-    # checked). Same equations on both paths; the 2e-4 bound is the O((omega dt)^2) difference
-    # between the baseline's exact irregularity accelerations and the fast path's Newmark-integrated
-    # wheel motion at the 48 Hz upper end of the 2 m wavelength band.
+    # checked). Same equations on both paths, two solution methods: only round-off may differ,
+    # the issue's 1e-6 (measured ~1e-7 on the lateral forces, ~1e-8 on the vertical ones).
     from vtiss.timedomain.bench import run_time_benchmark
 
     out = run_time_benchmark(repeats=1, duration=0.01, baseline_steps=10)
     assert set(out) >= {"case", "dt_s", "simulated_s", "wall_s_per_simulated_s", "baseline_wall_s_per_simulated_s",
                         "speedup", "peak_rss_mb", "max_rel_diff_vs_baseline"}
     assert out["speedup"] == pytest.approx(out["baseline_wall_s_per_simulated_s"] / out["wall_s_per_simulated_s"], rel=1e-12)
-    assert out["max_rel_diff_vs_baseline"] < 5e-4
+    assert out["max_rel_diff_vs_baseline"] < 1e-6
+    assert set(out["max_rel_diff_by_output"]) == {"Q", "Y", "vehicle_displacement"}
+    assert out["track_kernels_floor_wall_s_per_simulated_s"] == pytest.approx(sum(out["track_kernels_us"].values()) * 1e-6 / out["dt_s"], rel=1e-12)
 
 
 def test_closed_form_shape_functions_equal_the_generated_kernels(rng):

@@ -75,6 +75,7 @@ def run_time_benchmark(repeats: int = 3, duration: float = 1.0, dt: float = 1e-4
     rel["vehicle_displacement"] = float(np.max(np.abs(x_fast - x_slow).max(axis=0) / np.maximum(np.abs(x_slow).max(axis=0), 1e-300)))
     per_sim_s = fast_wall / duration
     baseline_per_sim_s = baseline_wall / (n * dt)
+    kernels = _kernel_times(system, front0, dt)
     return {
         "case": f"huo-dai-2019, {SPEED_KMH:g} km/h, TB/T 3352 seed 1 (2-120 m), {duration:g} s, all outputs recorded, "
                 f"{result.metadata['integrator']} on the exact sparse track ({result.metadata['track_dofs']} DOFs, {result.metadata['n_slabs']} slabs)",
@@ -92,4 +93,31 @@ def run_time_benchmark(repeats: int = 3, duration: float = 1.0, dt: float = 1e-4
         "max_rel_diff_definition": "max over the baseline steps (after t = 0) of |fast - baseline| / max |baseline|, per output "
                                    "(vertical and lateral wheel-rail forces; each vehicle coordinate's displacement), the largest "
                                    "reported; same equations (Newmark average acceleration, the seed's per-step update)",
+        "per_step_us": per_sim_s * dt * 1e6,
+        "track_kernels_us": kernels,
+        "track_kernels_floor_wall_s_per_simulated_s": sum(kernels.values()) * 1e-6 / dt,
+        "track_kernels_note": "median standalone time of the three track operations every step needs (banded solve, one "
+                              "sparse product with [M C K], gather of precomputed responses at the contact DOFs): a lower "
+                              "bound for the exact track, cache-warm; inside a run they take 2-3x longer",
     }
+
+
+def _kernel_times(system, front: float, dt: float, calls: int = 300) -> dict:
+    """Median time (us) of the per-step track operations of the exact path, on the HHT setting."""
+    from vtiss.timedomain.integrators import HHT
+
+    system.configure(*HHT().coefficients(dt))
+    rows = system.rows(front)
+    op = system.op
+    rng = np.random.default_rng(0)
+    b = rng.standard_normal(op.n)
+    out = {}
+    for name, call in (("banded_solve", lambda: op.solve(b)), ("sparse_product", lambda: op.combine(b, b, b)),
+                       ("contact_gather", lambda: rows.basis.inverse_dot(b))):
+        times = []
+        for _ in range(calls):
+            t0 = time.perf_counter()
+            call()
+            times.append(time.perf_counter() - t0)
+        out[name] = statistics.median(times) * 1e6
+    return out
