@@ -10,16 +10,37 @@ from vtiss.errors import ParameterError
 
 
 def test_reduced_model_is_exact_at_its_expansion_points(small_reduced):
-    # Galerkin projection on a basis that contains the exact track response at f_k reproduces the
-    # full solution there, for every output: only round-off remains (1e-8 of each output's size;
-    # measured ~1e-12).
-    f = np.array([p for p in small_reduced.exact_points_hz if p > 0.01])
-    assert f.size >= 1
+    # The static block is in the basis whole: every output is exact there for every input.
+    assert small_reduced.exact_points_hz == (1e-3,)
+    H0 = frequency_response(small_reduced.full, [1e-3])
+    Hr0 = frequency_response(small_reduced.system, [1e-3])
+    scale0 = np.abs(H0).max(axis=(1, 2))[:, None, None]
+    assert np.all(np.abs(Hr0 - H0) <= 1e-8 * np.maximum(scale0, 1e-300))
+    # Tangential pairs (f_k, output o_k): the dual vector of o_k makes its FRF row exact at f_k
+    # (all 16 inputs); only round-off remains (1e-8 of the output's size; measured ~1e-12).
+    pairs = small_reduced.exact_pairs
+    assert len(pairs) >= 5
+    f = np.array([p[0] for p in pairs])
     H = frequency_response(small_reduced.full, f)
     Hr = frequency_response(small_reduced.system, f)
-    scale = np.abs(H).max(axis=(1, 2))[:, None, None]
-    assert np.all(np.abs(Hr - H) <= 1e-8 * np.maximum(scale, 1e-300))
+    scale = np.abs(H).max(axis=(1, 2))
+    for k, (fk, output) in enumerate(pairs):
+        o = small_reduced.full.outputs.index(output)
+        assert np.all(np.abs(Hr[o, :, k] - H[o, :, k]) <= 1e-8 * scale[o]), (fk, output)
     assert small_reduced.n_states <= 200
+
+
+def test_reduced_model_is_a_stable_symmetric_second_order_system(small_reduced):
+    # Galerkin on the symmetric coupled M, C, K keeps them symmetric and M positive definite, so
+    # the reduced model is stable (eigenvalues of the first-order form in Re <= 0).
+    from vtiss.frequency.statespace import first_order_form
+
+    red = small_reduced.system
+    for A in (red.M, red.C, red.K):
+        assert np.abs(A - A.T).max() <= 1e-9 * np.abs(A).max()
+    assert np.linalg.eigvalsh(red.M).min() > 0
+    lam = np.linalg.eigvals(first_order_form(red, remove_rigid_body=False).A)
+    assert lam.real.max() <= 1e-6 * np.abs(lam).max()
 
 
 def test_reduced_psd_rms_matches_full_in_the_ride_band(small_reduced):
@@ -48,17 +69,38 @@ def test_bad_budget_is_refused(small_frozen):
         reduce_track(small_frozen, fmax=-1.0)
 
 
-@pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason="acceptance not met: at 400 states (9 slabs) measured 24 % car/bogie "
-                   "(<= 200 Hz), 4.6 % forces, 5.8 % rail (<= 500 Hz); ~600 states needed; see docs/frequency.md")
-def test_acceptance_one_percent_at_400_states(preset):
+@pytest.fixture(scope="module")
+def window9(preset):
+    """The acceptance case: huo-dai-2019, 9-slab CRTS window, 350 km/h, and its exact FRF."""
     from vtiss.coupled import CoupledModel
     from vtiss.frequency import frozen
     from vtiss.track import SlabTrack
 
     track = SlabTrack(preset.track, n_slabs=9)
     full = frozen(CoupledModel(preset, track, 350 / 3.6), 0.5 * track.length + 10.0)
-    reduced = reduce_track(full, fmax=500.0, max_states=400, deflation=1e-3)
-    e = measure_error(reduced, np.linspace(0.5, 500.0, 150))
+    f = np.linspace(0.5, 500.0, 150)
+    return full, f, frequency_response(full, f)
+
+
+@pytest.mark.slow
+@pytest.mark.xfail(strict=True, reason="acceptance not met at 400 states (9 slabs): measured 13.9 % car/bogie, 20 % all vehicle "
+                   "(<= 200 Hz), 24 % forces, 18 % rail (<= 500 Hz) with the default ride weight (15 % for every group "
+                   "without it, but PSD error 1.8e-2); 1 % needs ~630 states (bench: 628, 0.79 %; 700: 0.23 %); see docs/frequency.md")
+def test_acceptance_one_percent_at_400_states(window9):
+    full, f, H = window9
+    reduced = reduce_track(full, fmax=500.0, max_states=400)
+    e = measure_error(reduced, f, reference=H)
     # The issue's acceptance: 1 % (vehicle to 200 Hz, forces and rail displacements to 500 Hz).
+    assert e["max"] <= 1e-2
+
+
+@pytest.mark.slow
+def test_one_percent_at_700_states(window9):
+    # What the acceptance figure needs with this reduction (default settings): measured at 700
+    # states max 0.23 % (car/bogie 0.16 %, all vehicle incl. wheelset x and yaw 0.21 %, forces
+    # 0.23 %, rail 0.19 %); at 600 states 1.3 %.
+    full, f, H = window9
+    reduced = reduce_track(full, fmax=500.0, max_states=700)
+    assert reduced.n_states <= 700
+    e = measure_error(reduced, f, reference=H)
     assert e["max"] <= 1e-2

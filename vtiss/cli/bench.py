@@ -41,7 +41,14 @@ def run(args: argparse.Namespace) -> int:
         e = d["frf_error"]
         print(f"  FRF error: car/bogie <= 200 Hz {e['max_car_bogie_200hz']:.3g}, all vehicle <= 200 Hz {e['max_vehicle_200hz']:.3g}, forces <= 500 Hz {e['max_force_500hz']:.3g}, "
               f"rail <= 500 Hz {e['max_rail_500hz']:.3g}")
-        print(f"  expansion points (Hz): {', '.join(f'{p:g}' for p in d['expansion_points_hz'])}")
+        print(f"  FRF error, largest of the three bands: {e['max']:.3g} at {out['states']} states")
+        t = d.get("target_budget")
+        if t:
+            te = t["frf_error"]
+            print(f"  budget for {t['target']:.0%}: {t['states']} states ({'met' if t['met'] else 'NOT met'}: car/bogie {te['max_car_bogie_200hz']:.3g}, "
+                  f"all vehicle {te['max_vehicle_200hz']:.3g}, forces {te['max_force_500hz']:.3g}, rail {te['max_rail_500hz']:.3g}; built in {t['reduction_wall_s']:.1f} s)")
+        pts = d["expansion_points_hz"]
+        print(f"  expansion points: {len(pts)} frequencies, {min(pts):g}-{max(pts):g} Hz")
         return 0
     if args.repeats < 1:
         raise ParameterError(f"--repeats = {args.repeats}: must be >= 1")
@@ -57,4 +64,8 @@ def run(args: argparse.Namespace) -> int:
     print(f"  baseline:   {out['baseline_wall_s_per_simulated_s']:.1f} s per simulated second ({out['baseline_steps']} steps, scaled)")
     print(f"  speed-up:   {out['speedup']:.1f} x;  peak RSS {out['peak_rss_mb']:.0f} MB")
     print(f"  agreement:  {out['max_rel_diff_vs_baseline']:.2e} ({out['max_rel_diff_definition']})")
+    k = out["track_kernels_us"]
+    print(f"  per step:   {out['per_step_us']:.0f} us; track kernels alone (standalone, cache-warm): "
+          + ", ".join(f"{name} {us:.0f} us" for name, us in k.items())
+          + f" = {out['track_kernels_floor_wall_s_per_simulated_s']:.2f} s per simulated second")
     return 0

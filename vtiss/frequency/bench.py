@@ -12,7 +12,10 @@ china-hsr spectrum, 350 km/h), by two paths:
 ``|S_r - S| / max_f S`` per output, over the PSD band. ``details`` adds the reduction's FRF error
 on 0.5-500 Hz in the acceptance bands (vehicle outputs to 200 Hz, wheel-rail forces and rail
 displacements to 500 Hz; :func:`vtiss.frequency.reduction.measure_error`), the expansion points
-and the state count.
+and the state count, and ``target_budget``: the state count the same reduction needs for an FRF
+error <= ``target`` (1 %, the acceptance figure), found by letting the greedy run until its grid
+estimate is below 0.8 ``target`` (under a ``target_max_states`` cap) and measured on the same
+0.5-500 Hz grid (``met`` says whether the measured error is within ``target``).
 """
 
 from __future__ import annotations
@@ -33,8 +36,9 @@ BENCH_OUTPUTS = (
 )
 
 
-def frequency_benchmark(params=None, n_frequencies: int = 2000, max_states: int = 400, spectrum: str = "china-hsr", deflation: float = 1e-3,
-                        speed: float = 350 / 3.6, n_slabs: int = 9, frf_points: int = 300, full: bool = True) -> dict:
+def frequency_benchmark(params=None, n_frequencies: int = 2000, max_states: int = 400, spectrum: str = "china-hsr", deflation: float = 1e-8,
+                        speed: float = 350 / 3.6, n_slabs: int = 9, frf_points: int = 300, full: bool = True, target: float = 1e-2,
+                        target_max_states: int = 800) -> dict:
     """Run the benchmark and return the JSON dict (see the module docstring)."""
     from vtiss.params import load_preset
     from vtiss.track import SlabTrack
@@ -80,5 +84,19 @@ def frequency_benchmark(params=None, n_frequencies: int = 2000, max_states: int 
         details["frf_error"] = {k: frf[k] for k in ("max_car_bogie_200hz", "max_vehicle_200hz", "max_force_500hz", "max_rail_500hz", "max", "max_relative_to_peak")}
         worst = sorted(frf["per_output"].items(), key=lambda kv: -kv[1])[:5]
         details["frf_error_worst_outputs"] = dict(worst)
+        if target:
+            # The budget the acceptance figure needs: run the greedy until its grid estimate is
+            # below 0.8 target (margin for the denser check grid), then measure.
+            t0 = time.perf_counter()
+            big = reduce_track(system, fmax=500.0, max_states=target_max_states, deflation=deflation, tolerance=0.8 * target)
+            t_big = time.perf_counter() - t0
+            e_big = measure_error(big, f, reference=frf["reference"])
+            details["target_budget"] = {
+                "target": target,
+                "states": big.n_states,
+                "met": bool(e_big["max"] <= target),
+                "reduction_wall_s": round(t_big, 3),
+                "frf_error": {k: e_big[k] for k in ("max_car_bogie_200hz", "max_vehicle_200hz", "max_force_500hz", "max_rail_500hz", "max", "max_relative_to_peak")},
+            }
     out["details"] = details
     return out

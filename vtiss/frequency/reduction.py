@@ -1,42 +1,42 @@
-"""Reduction of the track for dense tools: output-driven tangential interpolation.
+"""Reduction of the track for dense tools: output-driven tangential (dual) interpolation.
 
 The vehicle's 30 DOFs are kept exactly; only the track coordinates are projected,
 x_track = V eta, with V real and orthonormal (Galerkin: M_r = T^T M T etc., T = diag(I, V)).
 
-Why this method. The coupled M, C and K are symmetric (the creep damping C/V and the WRI terms
-included; measured asymmetry ~1e-14 of the largest entry), so Z(s) = K + sC + s^2 M is complex
-symmetric and a Galerkin projection is also a Petrov-Galerkin projection with the *output*
-(adjoint) directions: the solution of Z(s)^T w = y_o(s)^T is the response to the output row
-y_o(s) used as a load, Z(s)^-1 y_o(s)^T. Hence (Beattie & Gugercin's interpolation conditions
-for structured systems, F(s) and Y(s) polynomial here):
+Why this method. The coupled M, C and K are symmetric (creep damping C/V and the WRI terms
+included; measured asymmetry at round-off, < 1e-18 of the largest entry), so Z(s) = K + sC + s^2 M is complex
+symmetric and the Galerkin projection is at the same time a Petrov-Galerkin projection with the
+*output* (adjoint) directions: the solution of Z(s)^T w = y_o(s)^T is the response to the output
+row y_o(s) used as a load, Z(s)^-1 y_o(s)^T. Hence (the interpolation conditions of Beattie &
+Gugercin for structured systems; F(s), Y(s) polynomial here):
 
-* a *dual* vector, the track part of Z(s_k)^-1 y_o(s_k)^T, in V makes output o of the reduced
-  model exact at s_k for all 16 inputs (the whole FRF row);
-* a *primal* vector, the track part of Z(s_k)^-1 F(s_k) r, makes every output exact at s_k for
-  the input direction r, and with both the derivative dH/ds matches too (Hermite);
-* M_r, C_r, K_r stay symmetric, M_r > 0, C_r, K_r >= 0: the reduced model is stable and a
+* a *dual* vector, the track part of Z(s_k)^-1 y_o(s_k)^T (real and imaginary parts), in V makes
+  output o of the reduced model exact at s_k for all 16 inputs (its whole FRF row); two real
+  vectors per (output, frequency) pair;
+* M_r, C_r, K_r stay symmetric with M_r > 0 and C_r, K_r >= 0: the reduced model is stable and a
   physical second-order system (used by :mod:`vtiss.frequency.statespace` and the modes).
 
-The track sees vehicle and irregularity only through the WRI element (8 interpolated rail
-quantities per wheelset, a rank-32 coupling); every dual and primal vector lies in the span of
-the track's responses to those 32 interface loads. Putting whole blocks into V (the previous
-version: real and imaginary parts of the response to all 16 inputs at each greedily chosen
-frequency, ~32 vectors a point) spends the budget on directions few outputs need; the measured
-weak spot was the wheelsets' longitudinal and yaw accelerations at 150-200 Hz, where they are
-~2e-3 of their own peak and depend on the rail's longitudinal motion at the contact (a small
-difference again): 3833 % at 400 states on the 9-slab window. So the basis is built
-*tangentially, driven by the measured output error*: the exact FRF is computed once on a
-selection grid (one sparse factorisation per grid frequency); at every step the reduced FRF is
-evaluated on the grid, the error is measured exactly as :func:`measure_error` does (relative,
-floored 60 dB below each output's peak, in the acceptance bands: vehicle outputs to
-``fmax_vehicle``, forces and rail displacements to ``fmax``), and for the worst (output,
-frequency) pair of each output group the dual vector of that output and the primal vector in
-the input direction of its error are added (4 real vectors per pair). Tried and measured
-(docs/frequency.md): Craig-Bampton (170 %), whole-block rational Krylov (the previous method),
-POD of frequency snapshots (plain and output-weighted) and POD + this greedy.
+The basis is built greedily *on the measured output error*: the exact FRF is computed once on a
+selection grid (``grid_points`` frequencies to 1.05 fmax, one sparse factorisation each); at every
+step the reduced FRF is evaluated on the grid, the error is measured exactly as
+:func:`measure_error` does (relative, floored 60 dB below each output's peak, in the acceptance
+bands: vehicle outputs to ``fmax_vehicle``, forces and rail displacements to ``fmax``), and the
+dual vector of the worst (output, frequency) pair is added. In the ride band (to 50 Hz) the
+error against each output's in-band peak, weighted 1000, also drives the selection, which keeps
+the PSD path accurate (the PSD error is relative to the PSD's peak; unweighted, the greedy spends
+nothing below 60 Hz and the PSD error is 1.8e-2). The static point (1e-3 Hz; Z(0) is singular) is
+put in whole first: there the model is exact for every input and output (``exact_points_hz``).
 
-The static point (1e-3 Hz; Z(0) is singular) is always put in whole: the model is exact there
-for every input and output (``exact_points_hz``).
+What it replaced, measured on the 9-slab window at 400 states (docs/frequency.md, "Reduction"):
+whole-block rational Krylov (the exact response to all 16 inputs at greedily chosen points, ~32
+vectors a point, points chosen on the residual) gave 23 % for car and bogie outputs and 3600 %
+for all vehicle outputs, the wheelsets' longitudinal and yaw accelerations at 150-200 Hz (~2e-3
+of their peak, driven by the rail's longitudinal motion at the contact) being the weak spot; this
+method gives 14-24 % for every group at 400 states and 0.23 % at 700 (without the ride weight
+15 % at 400 and 0.63 % at 600, but PSD error 3e-3). Also tried and dropped:
+Craig-Bampton (170 %), POD of frequency snapshots (plain and output-weighted), POD + this greedy,
+adding a primal tangential vector per pair (Hermite; costs twice the vectors, 16 % instead of
+10 % on 6 slabs) and one combined dual per frequency from the SVD of the error matrix (no gain).
 """
 
 from __future__ import annotations
@@ -72,7 +72,7 @@ class ReducedSystem:
         V, orthonormal columns.
     points_hz : tuple of float
         Expansion frequencies (sorted, distinct): the static point and every frequency where a
-        tangential pair was added.
+        dual vector was added.
     residual : float
         Largest estimated error (the :func:`measure_error` measure) on the selection grid for
         the returned model; ``nan`` when the model was not built by :func:`reduce_track`.
@@ -80,10 +80,10 @@ class ReducedSystem:
         The sparse model it was reduced from.
     last_point_truncated : bool
         The last vectors were cut to fit the state budget (the static block, or the last pair).
-    interpolation : tuple of (f_hz, output, input_direction)
-        The tangential pairs, in the order added: the reduced FRF row of ``output`` and the
-        reduced FRF times ``input_direction`` (16 complex weights of the rail inputs) equal the
-        full ones at ``f_hz`` (the last entry excepted if ``last_point_truncated``).
+    interpolation : tuple of (f_hz, output)
+        The (frequency, output) pairs whose dual vector is in the basis, in the order added: the
+        reduced FRF row of ``output`` equals the full one at ``f_hz`` (the last entry excepted
+        if ``last_point_truncated``).
     """
 
     system: SecondOrderSystem
@@ -184,8 +184,28 @@ def _relative_error(H: np.ndarray, Hr: np.ndarray, floor: np.ndarray) -> np.ndar
     return np.linalg.norm(Hr - H, axis=1) / np.maximum(np.maximum(np.linalg.norm(H, axis=1), floor), 1e-300)
 
 
+def _grid_response(reduced: SecondOrderSystem, grid: np.ndarray) -> np.ndarray:
+    """FRF of a dense reduced system on the selection grid through its eigen-decomposition (one
+    eigen-solve instead of one dense solve per frequency: ~10x faster at 200 states, more above;
+    it agrees with the direct solve to ~3e-9, and only steers the selection — the error that is
+    reported is measured with the direct solve). Falls back to the direct solve if the
+    eigenvectors are too ill-conditioned to trust."""
+    from vtiss.frequency.statespace import ModalFrequencyResponse, first_order_form
+
+    try:
+        modal = ModalFrequencyResponse.from_form(first_order_form(reduced, remove_rigid_body=False))
+    except (np.linalg.LinAlgError, sla.LinAlgError, ValueError):
+        return frequency_response(reduced, grid)
+    n_in = len(reduced.inputs)
+    H = np.stack([modal.response(grid, np.repeat(np.eye(n_in)[:, [j]], grid.size, axis=1)) for j in range(n_in)], axis=1)
+    if not np.all(np.isfinite(H)):
+        return frequency_response(reduced, grid)
+    return H
+
+
 def reduce_track(full: SecondOrderSystem, fmax: float = 500.0, max_states: int = 400, tolerance: float = 1e-4,
-                 grid_points: int = 100, deflation: float = 1e-8, fmax_vehicle: float = 200.0) -> ReducedSystem:
+                 grid_points: int = 100, deflation: float = 1e-8, fmax_vehicle: float = 200.0,
+                 picks_per_step: int = 1, ride_band_hz: float = 50.0, ride_weight: float = 1000.0) -> ReducedSystem:
     """Output-driven tangential interpolation of the track of a frozen model (module docstring).
 
     Parameters
@@ -208,6 +228,15 @@ def reduce_track(full: SecondOrderSystem, fmax: float = 500.0, max_states: int =
     fmax_vehicle : float
         Band of the vehicle outputs, Hz (the acceptance band, 200 Hz); ``min(fmax_vehicle, fmax)``
         is used. Above it vehicle outputs do not drive the selection.
+    picks_per_step : int
+        (output, frequency) pairs added per step (the worst ones, at distinct outputs) before the
+        reduced FRF is measured again; 1 is the most economical basis, more is faster.
+    ride_band_hz, ride_weight : float
+        The ride (PSD) band and its weight: below ``ride_band_hz`` the selection also uses the
+        error against each output's in-band peak (the PSD's measure) times ``ride_weight``, so
+        the PSD path stays accurate (9 slabs, 400 states: PSD error 1.6e-4 with 1000, 1.8e-2
+        with 1, at the price of FRF error 24 % instead of 15 % above the band). 50 Hz covers
+        china-hsr at 350 km/h (0.49-48.6 Hz).
 
     Returns
     -------
@@ -227,6 +256,8 @@ def reduce_track(full: SecondOrderSystem, fmax: float = 500.0, max_states: int =
     H = frequency_response(full, grid)
     floor = ERROR_FLOOR * np.linalg.norm(H, axis=1).max(axis=1, keepdims=True)
     Y = [sparse.csr_matrix(m) for m in full.Y]
+    ride = (grid <= ride_band_hz)[None, :]
+    ride_peak = np.maximum(np.where(ride, np.linalg.norm(H, axis=1), 0.0).max(axis=1, keepdims=True), 1e-300)
 
     basis = _extend(None, _exact_track_response(full, STATIC_POINT_HZ), deflation)
     truncated = basis.shape[1] > budget
@@ -236,22 +267,23 @@ def reduce_track(full: SecondOrderSystem, fmax: float = 500.0, max_states: int =
     lu_cache: dict = {}
     while True:
         reduced = project(full, basis)
-        Hr = frequency_response(reduced, grid)
-        err = np.where(band & ~done, _relative_error(H, Hr, floor), 0.0)
-        estimate = float(np.where(band, _relative_error(H, Hr, floor), 0.0).max())
+        Hr = _grid_response(reduced, grid)
+        rel = _relative_error(H, Hr, floor)
+        estimate = float(np.where(band, rel, 0.0).max())
+        # In the ride band the error against each output's in-band peak, weighted (the PSD measure).
+        ride_err = ride_weight * np.linalg.norm(Hr - H, axis=1) / ride_peak * ride
+        err = np.where(band & ~done, np.maximum(rel, ride_err), 0.0)
         if basis.shape[1] >= budget or estimate <= tolerance or not err.any():
             break
         picks = []
-        for g in (VEHICLE_GROUP, FORCE_GROUP, RAIL_GROUP):
-            rows = np.flatnonzero(groups == g)
-            if rows.size == 0:
-                continue
-            o, k = np.unravel_index(np.argmax(err[rows]), (rows.size, grid.size))
-            if err[rows[o], k] > tolerance:
-                picks.append((int(rows[o]), int(k)))
+        for _ in range(int(picks_per_step)):  # the worst pairs, at distinct outputs
+            o, k = np.unravel_index(np.argmax(err), err.shape)
+            if err[o, k] <= tolerance:
+                break
+            picks.append((int(o), int(k)))
+            err[o] = 0.0
         if not picks:
             break
-        added = False
         for o, k in picks:
             if basis.shape[1] >= budget:
                 break
@@ -261,18 +293,15 @@ def reduce_track(full: SecondOrderSystem, fmax: float = 500.0, max_states: int =
                 lu_cache[k] = _factor(full, grid[k])
             lu, s = lu_cache[k], 2j * np.pi * grid[k]
             dual = lu.solve(np.asarray(_poly([m[o] for m in Y], s).toarray()).ravel().astype(complex))[nv:]
-            e = Hr[o, :, k] - H[o, :, k]
-            r = np.conj(e) / np.linalg.norm(e)
-            primal = lu.solve((_poly(full.F, s) @ r).astype(complex))[nv:]
-            new = _extend(basis, np.column_stack([dual.real, dual.imag, primal.real, primal.imag]), deflation)
+            vecs = [dual.real, dual.imag]
+            new = _extend(basis, np.column_stack(vecs), deflation)
             done[o, k] = True
             if new.shape[1] == basis.shape[1]:
                 continue
             truncated = new.shape[1] > budget
             basis = new[:, :budget]
-            pairs.append((float(grid[k]), full.outputs[o], r))
+            pairs.append((float(grid[k]), full.outputs[o]))
             points.add(float(grid[k]))
-            added = True
     return ReducedSystem(reduced, basis, tuple(sorted(points)), estimate, full, truncated, tuple(pairs))
 
 
