@@ -23,7 +23,7 @@ from __future__ import annotations
 import numpy as np
 from scipy import signal
 
-from vtiss.errors import ParameterError
+from vtiss.errors import ParameterError, require_positive
 from vtiss.params import Parameters
 
 #: Outputs compared by default: car body and bogies (the acceptance outputs), one wheel force.
@@ -43,13 +43,6 @@ def _frozen_systems(params: Parameters, speed: float, n_positions: int):
     model = CoupledModel(params, track, speed)
     span = params.track.fastener_spacing
     return [frozen(model, 0.5 * track.length + 10.0 + k * span / n_positions) for k in range(n_positions)]
-
-
-def _check_positive(name: str, value: float, unit: str) -> float:
-    value = float(value)
-    if not (np.isfinite(value) and value > 0):
-        raise ParameterError(f"{name} = {value!r} {unit}: must be > 0")
-    return value
 
 
 def harmonic_crosscheck(params: Parameters, speed: float, wavelength: float, component: str = "vertical",
@@ -93,9 +86,9 @@ def harmonic_crosscheck(params: Parameters, speed: float, wavelength: float, com
     from vtiss.irregularity.harmonic import HarmonicIrregularity
     from vtiss.timedomain import simulate
 
-    speed = _check_positive("speed", speed, "m/s")
-    wavelength = _check_positive("wavelength", wavelength, "m")
-    duration = _check_positive("duration", duration, "s")
+    speed = require_positive("speed", speed, "m/s")
+    wavelength = require_positive("wavelength", wavelength, "m")
+    duration = require_positive("duration", duration, "s")
     if not 0 <= run_in < settle < duration:
         raise ParameterError(f"need 0 <= run_in ({run_in} s) < settle ({settle} s) < duration ({duration} s)")
     frequency = speed / wavelength
@@ -149,6 +142,12 @@ def _transient_basis(params: Parameters, speed: float, t: np.ndarray, frequency:
     return np.column_stack(columns) if columns else np.zeros((t.size, 0))
 
 
+def _band_mean(f: np.ndarray, p: np.ndarray, lo: float, hi: float) -> float:
+    """Mean of a PSD over the grid points in [lo, hi] (trapezoidal), in the PSD's unit."""
+    sel = (f >= lo) & (f <= hi)
+    return float(np.trapezoid(p[sel], f[sel]) / (f[sel][-1] - f[sel][0]))
+
+
 def psd_crosscheck(params: Parameters, speed: float, duration: float = 40.0, seed: int = 1, spectrum: str = "china-hsr",
                    outputs=("car_az", "bogie1_az", "ws1_Q_left"), band=(0.5, 30.0), dt: float = 2e-4,
                    segment: float = 8.0, discard: float = 2.0, integrator: str = "hht") -> dict:
@@ -189,8 +188,8 @@ def psd_crosscheck(params: Parameters, speed: float, duration: float = 40.0, see
     from vtiss.irregularity import COMPONENTS, generate_profile, get_spectrum
     from vtiss.timedomain import simulate
 
-    speed = _check_positive("speed", speed, "m/s")
-    duration = _check_positive("duration", duration, "s")
+    speed = require_positive("speed", speed, "m/s")
+    duration = require_positive("duration", duration, "s")
     if duration - discard < 2 * segment:
         raise ParameterError(f"duration = {duration} s: need at least {discard + 2 * segment:g} s for two Welch segments of {segment:g} s")
     band = check_band_hz(spectrum, speed, band)
@@ -212,23 +211,19 @@ def psd_crosscheck(params: Parameters, speed: float, duration: float = 40.0, see
         y = result.signal(name)[keep]
         f_td, p_td = signal.welch(y - y.mean(), fs=fs, window="hann", nperseg=int(round(segment * fs)), detrend="constant")
 
-        def band_mean(f, p, lo, hi):
-            sel = (f >= lo) & (f <= hi)
-            return np.trapezoid(p[sel], f[sel]) / (f[sel][-1] - f[sel][0])
-
         f_fd, p_fd = fd.f_hz, fd.psd[name]
-        octave = [10 * np.log10(band_mean(f_td, p_td, lo, hi) / band_mean(f_fd, p_fd, lo, hi)) for lo, hi in zip(edges[:-1], edges[1:])]
+        octave = [10 * np.log10(_band_mean(f_td, p_td, lo, hi) / _band_mean(f_fd, p_fd, lo, hi)) for lo, hi in zip(edges[:-1], edges[1:])]
         report[name] = {
-            "band_db": float(10 * np.log10(band_mean(f_td, p_td, *band) / band_mean(f_fd, p_fd, *band))),
+            "band_db": float(10 * np.log10(_band_mean(f_td, p_td, *band) / _band_mean(f_fd, p_fd, *band))),
             "octave_edges_hz": [float(e) for e in edges],
             "octave_db": [float(v) for v in octave],
-            "time_domain_rms": float(np.sqrt(band_mean(f_td, p_td, *band) * (band[1] - band[0]))),
-            "frequency_domain_rms": float(np.sqrt(band_mean(f_fd, p_fd, *band) * (band[1] - band[0]))),
+            "time_domain_rms": float(np.sqrt(_band_mean(f_td, p_td, *band) * (band[1] - band[0]))),
+            "frequency_domain_rms": float(np.sqrt(_band_mean(f_fd, p_fd, *band) * (band[1] - band[0]))),
             "time_domain_total_rms": float(np.std(y)),
             # Over the spectrum's whole validity band, and what the time domain has above it
             # (for forces: P2 resonance and fastener passing, absent from the frozen model).
             "validity_band_hz": [float(f_fd[0]), float(f_fd[-1])],
-            "time_domain_validity_rms": float(np.sqrt(band_mean(f_td, p_td, f_fd[0], f_fd[-1]) * (f_fd[-1] - f_fd[0]))),
+            "time_domain_validity_rms": float(np.sqrt(_band_mean(f_td, p_td, f_fd[0], f_fd[-1]) * (f_fd[-1] - f_fd[0]))),
             "frequency_domain_validity_rms": float(np.sqrt(np.trapezoid(p_fd, f_fd))),
             "time_domain_above_validity_rms": float(np.sqrt(np.trapezoid(p_td[f_td > f_fd[-1]], f_td[f_td > f_fd[-1]]))),
             "unit": fd.units[name],

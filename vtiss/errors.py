@@ -11,3 +11,13 @@ class ParameterError(VtissError, ValueError):
 
 class SimulationError(VtissError, RuntimeError):
     """A run diverged or produced non-finite values; the message says when and where."""
+
+
+def require_positive(name: str, value, unit: str) -> float:
+    """``value`` as a float if finite and > 0; else a ParameterError naming it, its value and unit."""
+    import math
+
+    value = float(value)
+    if not math.isfinite(value) or value <= 0:
+        raise ParameterError(f"{name} = {value!r} {unit}: must be > 0")
+    return value

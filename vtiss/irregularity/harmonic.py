@@ -7,20 +7,12 @@ and :func:`vtiss.timedomain.simulate` like a generated sample.
 
 from __future__ import annotations
 
-import math
 
 import numpy as np
 
-from vtiss.errors import ParameterError
+from vtiss.errors import ParameterError, require_positive
 from vtiss.irregularity.samples import SignalSource
 from vtiss.irregularity.spectra import COMPONENTS
-
-
-def _positive(name: str, value: float, unit: str) -> float:
-    value = float(value)
-    if not math.isfinite(value) or value <= 0:
-        raise ParameterError(f"{name} = {value!r} {unit}: must be > 0")
-    return value
 
 
 class HarmonicIrregularity(SignalSource):
@@ -45,8 +37,8 @@ class HarmonicIrregularity(SignalSource):
             raise ParameterError(f"component = {component!r}; valid: {', '.join(COMPONENTS)}")
         self.component = component
         self.amplitude = float(amplitude)
-        self.wavelength = _positive("wavelength", wavelength, "m")
-        self.length = _positive("length", length, "m")
+        self.wavelength = require_positive("wavelength", wavelength, "m")
+        self.length = require_positive("length", length, "m")
         self.phase = float(phase)
         self.ramp = float(ramp)
         self.x = np.array([0.0, self.length])
@@ -81,9 +73,9 @@ class DipIrregularity(SignalSource):
 
     def __init__(self, depth: float, width: float, start: float, length: float):
         self.depth = float(depth)
-        self.width = _positive("width", width, "m")
+        self.width = require_positive("width", width, "m")
         self.start = float(start)
-        self.length = _positive("length", length, "m")
+        self.length = require_positive("length", length, "m")
         self.x = np.array([0.0, self.length])
 
     @property
