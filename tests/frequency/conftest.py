@@ -26,3 +26,19 @@ def small_reduced(small_frozen):
     from vtiss.frequency.reduction import reduce_track
 
     return reduce_track(small_frozen, max_states=200)
+
+
+@pytest.fixture(scope="session")
+def small_intermediate(small_frozen):
+    """A 200-state second-order model of the small window for a 100 Hz band (the balanced tests)."""
+    from vtiss.frequency.reduction import reduce_track
+
+    return reduce_track(small_frozen, fmax=100.0, max_states=200)
+
+
+@pytest.fixture(scope="session")
+def small_balanced(small_intermediate):
+    """``small_intermediate`` balanced to 180 first-order states (same 100 Hz band)."""
+    from vtiss.frequency.balanced import balance
+
+    return balance(small_intermediate, max_states=180, fmax=100.0)

@@ -82,25 +82,32 @@ def window9(preset):
     return full, f, frequency_response(full, f)
 
 
+@pytest.fixture(scope="module")
+def acceptance_model(window9):
+    """The default two-stage reduction of the acceptance case to 400 states."""
+    from vtiss.frequency.balanced import reduce_model
+
+    return reduce_model(window9[0], max_states=400)
+
+
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason="acceptance not met at 400 states (9 slabs): measured 13.9 % car/bogie, 20 % all vehicle "
-                   "(<= 200 Hz), 24 % forces, 18 % rail (<= 500 Hz) with the default ride weight (15 % for every group "
-                   "without it, but PSD error 1.8e-2); 1 % needs ~630 states (bench: 628, 0.79 %; 700: 0.23 %); see docs/frequency.md")
-def test_acceptance_one_percent_at_400_states(window9):
+def test_acceptance_one_percent_at_400_states(window9, acceptance_model):
+    # The issue's acceptance: 1 % against the full sparse FRF (vehicle outputs to 200 Hz, forces
+    # and rail displacements to 500 Hz) with about 400 states or fewer. Measured 0.23 % (car/bogie
+    # 0.17 %, all vehicle 0.21 %, forces 0.23 %, rail 0.19 %): the balanced truncation adds
+    # < 1e-4 to the intermediate's own error.
     full, f, H = window9
-    reduced = reduce_track(full, fmax=500.0, max_states=400)
-    e = measure_error(reduced, f, reference=H)
-    # The issue's acceptance: 1 % (vehicle to 200 Hz, forces and rail displacements to 500 Hz).
+    assert acceptance_model.n_states <= 400
+    e = measure_error(acceptance_model, f, reference=H)
     assert e["max"] <= 1e-2
 
 
 @pytest.mark.slow
-def test_one_percent_at_700_states(window9):
-    # What the acceptance figure needs with this reduction (default settings): measured at 700
-    # states max 0.23 % (car/bogie 0.16 %, all vehicle incl. wheelset x and yaw 0.21 %, forces
-    # 0.23 %, rail 0.19 %); at 600 states 1.3 %.
+def test_intermediate_second_order_model_at_700_states(window9, acceptance_model):
+    # The second-order (physical, symmetric M, C, K) intermediate model alone: measured 0.23 %
+    # at 700 states (600: 1.3 %). Its coupled modes are what vtiss.frequency.modes labels.
     full, f, H = window9
-    reduced = reduce_track(full, fmax=500.0, max_states=700)
-    assert reduced.n_states <= 700
-    e = measure_error(reduced, f, reference=H)
+    intermediate = acceptance_model.intermediate
+    assert intermediate.n_states == 700
+    e = measure_error(intermediate, f, reference=H)
     assert e["max"] <= 1e-2

@@ -41,14 +41,18 @@ def run(args: argparse.Namespace) -> int:
         e = d["frf_error"]
         print(f"  FRF error: car/bogie <= 200 Hz {e['max_car_bogie_200hz']:.3g}, all vehicle <= 200 Hz {e['max_vehicle_200hz']:.3g}, forces <= 500 Hz {e['max_force_500hz']:.3g}, "
               f"rail <= 500 Hz {e['max_rail_500hz']:.3g}")
-        print(f"  FRF error, largest of the three bands: {e['max']:.3g} at {out['states']} states")
+        print(f"  FRF error, largest of the three bands: {e['max']:.3g} at {out['states']} states "
+              f"(intermediate second-order model, {d['intermediate_states']} states: {d['intermediate_frf_error']['max']:.3g})")
         t = d.get("target_budget")
         if t:
-            te = t["frf_error"]
-            print(f"  budget for {t['target']:.0%}: {t['states']} states ({'met' if t['met'] else 'NOT met'}: car/bogie {te['max_car_bogie_200hz']:.3g}, "
-                  f"all vehicle {te['max_vehicle_200hz']:.3g}, forces {te['max_force_500hz']:.3g}, rail {te['max_rail_500hz']:.3g}; built in {t['reduction_wall_s']:.1f} s)")
+            if t["met"]:
+                te = t["frf_error"]
+                print(f"  smallest budget for {t['target']:.0%}: {t['states']} states (car/bogie {te['max_car_bogie_200hz']:.3g}, "
+                      f"all vehicle {te['max_vehicle_200hz']:.3g}, forces {te['max_force_500hz']:.3g}, rail {te['max_rail_500hz']:.3g})")
+            else:
+                print(f"  {t['target']:.0%} is NOT met by any truncation of the {d['intermediate_states']}-state intermediate model")
         pts = d["expansion_points_hz"]
-        print(f"  expansion points: {len(pts)} frequencies, {min(pts):g}-{max(pts):g} Hz")
+        print(f"  intermediate expansion points: {len(pts)} frequencies, {min(pts):g}-{max(pts):g} Hz")
         return 0
     if args.repeats < 1:
         raise ParameterError(f"--repeats = {args.repeats}: must be >= 1")

@@ -3,19 +3,19 @@
 PSD of 12 outputs at 2000 frequencies for the coupled model (huo-dai-2019, 9-slab window,
 china-hsr spectrum, 350 km/h), by two paths:
 
-* reduced: :func:`vtiss.frequency.reduction.reduce_track` (<= 400 states) and the modal
-  first-order form (``wall_s``, the time of the PSD itself; the one-off reduction is reported
-  separately as ``reduction_wall_s``);
+* reduced: :func:`vtiss.frequency.balanced.reduce_model` (dual interpolation to 700 second-order
+  states, then weighted balanced truncation to <= 400 first-order states) and its modal form
+  (``wall_s``, the time of the PSD itself; the one-off reduction is reported separately as
+  ``reduction_wall_s``, split into its two stages);
 * full sparse: one SuperLU factorisation per frequency (``full_sparse_wall_s``).
 
 ``max_rel_err_vs_full`` is the largest relative difference of the reduced PSD from the full one,
-``|S_r - S| / max_f S`` per output, over the PSD band. ``details`` adds the reduction's FRF error
-on 0.5-500 Hz in the acceptance bands (vehicle outputs to 200 Hz, wheel-rail forces and rail
-displacements to 500 Hz; :func:`vtiss.frequency.reduction.measure_error`), the expansion points
-and the state count, and ``target_budget``: the state count the same reduction needs for an FRF
-error <= ``target`` (1 %, the acceptance figure), found by letting the greedy run until its grid
-estimate is below 0.8 ``target`` (under a ``target_max_states`` cap) and measured on the same
-0.5-500 Hz grid (``met`` says whether the measured error is within ``target``).
+``|S_r - S| / max_f S`` per output, over the PSD band. ``details`` adds the reduced model's FRF
+error on 0.5-500 Hz in the acceptance bands (vehicle outputs to 200 Hz, wheel-rail forces and rail
+displacements to 500 Hz; :func:`vtiss.frequency.reduction.measure_error`), the same for the
+intermediate model, and ``target_budget``: the smallest state count (a multiple of 10) at which
+the balanced truncation of the same intermediate model meets ``target`` (1 %, the acceptance
+figure) on the same grid, with its error.
 """
 
 from __future__ import annotations
@@ -27,7 +27,8 @@ import numpy as np
 from vtiss.coupled import CoupledModel
 from vtiss.frequency.frozen import frozen
 from vtiss.frequency.psd import output_psd
-from vtiss.frequency.reduction import measure_error, reduce_track
+from vtiss.frequency.balanced import INTERMEDIATE_STATES, Balancer, reduce_model
+from vtiss.frequency.reduction import measure_error
 
 #: The benchmark's outputs (>= 10, as the issue asks): car body, bogies, forces, rail.
 BENCH_OUTPUTS = (
@@ -36,9 +37,9 @@ BENCH_OUTPUTS = (
 )
 
 
-def frequency_benchmark(params=None, n_frequencies: int = 2000, max_states: int = 400, spectrum: str = "china-hsr", deflation: float = 1e-8,
+def frequency_benchmark(params=None, n_frequencies: int = 2000, max_states: int = 400, spectrum: str = "china-hsr",
                         speed: float = 350 / 3.6, n_slabs: int = 9, frf_points: int = 300, full: bool = True, target: float = 1e-2,
-                        target_max_states: int = 800) -> dict:
+                        intermediate_states: int = INTERMEDIATE_STATES, target_step: int = 10) -> dict:
     """Run the benchmark and return the JSON dict (see the module docstring)."""
     from vtiss.params import load_preset
     from vtiss.track import SlabTrack
@@ -48,11 +49,11 @@ def frequency_benchmark(params=None, n_frequencies: int = 2000, max_states: int 
     model = CoupledModel(params, track, speed)
     system = frozen(model, 0.5 * track.length + 10.0)
     t0 = time.perf_counter()
-    reduced = reduce_track(system, fmax=500.0, max_states=max_states, deflation=deflation)
+    reduced = reduce_model(system, max_states=max_states, intermediate_states=intermediate_states)
     t_reduce = time.perf_counter() - t0
 
     t0 = time.perf_counter()
-    fast = output_psd(reduced.system, spectrum, BENCH_OUTPUTS, n=n_frequencies, fast=True)
+    fast = output_psd(reduced, spectrum, BENCH_OUTPUTS, n=n_frequencies)
     wall = time.perf_counter() - t0
     out = {
         "outputs": len(BENCH_OUTPUTS),
@@ -62,11 +63,15 @@ def frequency_benchmark(params=None, n_frequencies: int = 2000, max_states: int 
         "states": reduced.n_states,
         "max_rel_err_vs_full": None,
     }
+    intermediate = reduced.intermediate
     details = {
         "reduction_wall_s": round(t_reduce, 3),
+        "method": "dual interpolation (second order) then frequency-weighted balanced truncation",
         "full_dofs": system.n_dof,
-        "expansion_points_hz": [round(p, 3) for p in reduced.points_hz],
-        "selection_residual": reduced.residual,
+        "intermediate_states": intermediate.n_states,
+        "expansion_points_hz": [round(p, 3) for p in intermediate.points_hz],
+        "hankel_value_at_cut": float(reduced.hankel_values[reduced.n_states - 1] / reduced.hankel_values[0]),
+        "out_of_band_weight": reduced.out_of_band_weight,
         "band_hz": list(fast.band_hz),
         "spectrum": spectrum,
         "speed_kmh": speed * 3.6,
@@ -81,22 +86,31 @@ def frequency_benchmark(params=None, n_frequencies: int = 2000, max_states: int 
         details["rms_full"] = {o: exact.rms[o] for o in BENCH_OUTPUTS}
         f = np.linspace(0.5, 500.0, frf_points)
         frf = measure_error(reduced, f)
-        details["frf_error"] = {k: frf[k] for k in ("max_car_bogie_200hz", "max_vehicle_200hz", "max_force_500hz", "max_rail_500hz", "max", "max_relative_to_peak")}
+        keys = ("max_car_bogie_200hz", "max_vehicle_200hz", "max_force_500hz", "max_rail_500hz", "max", "max_relative_to_peak")
+        details["frf_error"] = {k: frf[k] for k in keys}
         worst = sorted(frf["per_output"].items(), key=lambda kv: -kv[1])[:5]
         details["frf_error_worst_outputs"] = dict(worst)
+        details["intermediate_frf_error"] = {k: v for k, v in measure_error(intermediate, f, reference=frf["reference"]).items() if k in keys}
         if target:
-            # The budget the acceptance figure needs: run the greedy until its grid estimate is
-            # below 0.8 target (margin for the denser check grid), then measure.
+            # The smallest budget meeting the acceptance figure: truncate the same balancing at
+            # growing sizes (the Gramians are computed once) and measure each on the same grid.
             t0 = time.perf_counter()
-            big = reduce_track(system, fmax=500.0, max_states=target_max_states, deflation=deflation, tolerance=0.8 * target)
-            t_big = time.perf_counter() - t0
-            e_big = measure_error(big, f, reference=frf["reference"])
+            balancer = Balancer(intermediate, weight=reduced.out_of_band_weight)
+            found = None
+            for n in range(target_step * 10, intermediate.n_states, target_step):
+                candidate = balancer.truncate(n)
+                if candidate is None:
+                    continue
+                e = measure_error(candidate, f, reference=frf["reference"])
+                if e["max"] <= target:
+                    found = (n, e)
+                    break
             details["target_budget"] = {
                 "target": target,
-                "states": big.n_states,
-                "met": bool(e_big["max"] <= target),
-                "reduction_wall_s": round(t_big, 3),
-                "frf_error": {k: e_big[k] for k in ("max_car_bogie_200hz", "max_vehicle_200hz", "max_force_500hz", "max_rail_500hz", "max", "max_relative_to_peak")},
+                "states": found[0] if found else None,
+                "met": found is not None,
+                "search_wall_s": round(time.perf_counter() - t0, 3),
+                "frf_error": {k: found[1][k] for k in keys} if found else None,
             }
     out["details"] = details
     return out

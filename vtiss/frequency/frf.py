@@ -94,7 +94,7 @@ def frequency_response(system: SecondOrderSystem, f_hz, outputs=None, inputs=Non
 
     Parameters
     ----------
-    system : SecondOrderSystem
+    system : SecondOrderSystem or BalancedSystem
     f_hz : array_like
         Frequencies, Hz (> 0).
     outputs, inputs : sequence of str, optional
@@ -106,6 +106,8 @@ def frequency_response(system: SecondOrderSystem, f_hz, outputs=None, inputs=Non
     ndarray, complex, shape (n_outputs, n_inputs, n_f)
         Same layout as python-control's ``frequency_response``; units ``system.units``.
     """
+    if not isinstance(system, SecondOrderSystem):  # a balanced first-order model solves itself
+        return system.frequency_response(f_hz, outputs, inputs)
     f = check_frequencies(f_hz)
     io = system.output_index(outputs)
     ii = system.input_index(inputs)

@@ -119,8 +119,8 @@ class PSDResult:
 class FastComponentResponse:
     """Component FRFs of a dense (reduced) system through its modal first-order form."""
 
-    def __init__(self, system: SecondOrderSystem, outputs=None):
-        if sparse.issparse(system.M):
+    def __init__(self, system, outputs=None):
+        if system.is_sparse:
             raise ParameterError("the fast path needs a dense (reduced) system; use the exact path for the sparse model")
         self.system = system
         self.outputs = tuple(system.outputs[i] for i in system.output_index(outputs))
@@ -136,8 +136,9 @@ def output_psd(system: SecondOrderSystem, spectrum: str, outputs=None, band=None
 
     Parameters
     ----------
-    system : SecondOrderSystem
-        Frozen model (sparse: exact path; dense reduced: exact dense solves, or ``fast``).
+    system : SecondOrderSystem or BalancedSystem
+        Frozen model (sparse: exact path; dense reduced: exact dense solves, or ``fast``; a
+        balanced model: always its modal first-order form).
     spectrum : str
         A name of :data:`vtiss.irregularity.spectra.SPECTRUM_NAMES` (e.g. ``china-hsr``).
     outputs : sequence of str, optional
@@ -159,7 +160,7 @@ def output_psd(system: SecondOrderSystem, spectrum: str, outputs=None, band=None
         if f.min() < band[0] * (1 - _SLACK) or f.max() > band[1] * (1 + _SLACK):
             raise ParameterError(f"frequencies must lie in the band {band[0]:.6g} to {band[1]:.6g} Hz")
     names = tuple(system.outputs[i] for i in system.output_index(outputs))
-    if fast:
+    if fast or not isinstance(system, SecondOrderSystem):  # a balanced model has only the first-order path
         H = FastComponentResponse(system, names)(f, components)
     else:
         H = component_response(system, f, components, names)

@@ -306,7 +306,7 @@ def reduce_track(full: SecondOrderSystem, fmax: float = 500.0, max_states: int =
 
 
 def measure_error(reduced: ReducedSystem, f_hz, reference: np.ndarray | None = None) -> dict:
-    """Relative FRF error of the reduced model against the exact sparse FRF.
+    """Relative FRF error of a reduced model (``ReducedSystem`` or ``BalancedSystem``) against the exact sparse FRF.
 
     The error of output o at frequency f is ``||H_r(o,:,f) - H(o,:,f)|| / max(||H(o,:,f)||, floor_o)``
     over the 16 rail inputs (a row norm, so an input that by symmetry does not excite the output
@@ -326,7 +326,7 @@ def measure_error(reduced: ReducedSystem, f_hz, reference: np.ndarray | None = N
     f = check_frequencies(f_hz)
     full = reduced.full
     H = frequency_response(full, f) if reference is None else reference
-    Hr = frequency_response(reduced.system, f)
+    Hr = frequency_response(reduced.system if isinstance(reduced, ReducedSystem) else reduced, f)
     size = np.linalg.norm(H, axis=1)
     floor = ERROR_FLOOR * size.max(axis=1, keepdims=True)
     err = np.linalg.norm(Hr - H, axis=1) / np.maximum(np.maximum(size, floor), 1e-300)

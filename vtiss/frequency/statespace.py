@@ -82,7 +82,15 @@ class FirstOrderForm:
 
 
 def first_order_form(system: SecondOrderSystem, outputs=None, remove_rigid_body: bool = True) -> FirstOrderForm:
-    """The exact first-order realisation of a dense second-order system (module docstring)."""
+    """The exact first-order realisation of a dense second-order system (module docstring).
+
+    A balanced model (:class:`vtiss.frequency.balanced.BalancedSystem`) is already in first-order
+    form: its outputs are selected, and its ``rigid_longitudinal`` state is dropped when
+    ``remove_rigid_body`` and no selected output sees it (the state is decoupled: A has a zero
+    row and column there, so this is exact).
+    """
+    if isinstance(getattr(system, "form", None), FirstOrderForm):
+        return _select_balanced(system.form, system.output_index(outputs), remove_rigid_body)
     if sparse.issparse(system.M):
         raise ParameterError(
             f"the full sparse model has {2 * system.n_dof} states; reduce it first "
@@ -111,6 +119,19 @@ def first_order_form(system: SecondOrderSystem, outputs=None, remove_rigid_body:
     if remove_rigid_body:
         form = _remove_unobservable_rigid_body(form, K, n)
     return form
+
+
+def _select_balanced(form: FirstOrderForm, io: np.ndarray, remove_rigid_body: bool) -> FirstOrderForm:
+    """Output rows of a balanced form, without its rigid-body state if no selected output sees it."""
+    from vtiss.frequency.balanced import RIGID_STATE
+
+    C = form.C[io]
+    keep = np.ones(len(form.states), dtype=bool)
+    if remove_rigid_body and RIGID_STATE in form.states:
+        i = form.states.index(RIGID_STATE)
+        keep[i] = np.abs(C[:, i]).max(initial=0) > 1e-9 * max(np.abs(C).max(initial=0), 1e-300)
+    return FirstOrderForm(form.A[np.ix_(keep, keep)], form.B[keep], C[:, keep], form.D[io], form.E1[io], form.E2[io],
+                          tuple(n for n, k in zip(form.states, keep) if k), form.inputs, tuple(form.outputs[i] for i in io))
 
 
 def _remove_unobservable_rigid_body(form: FirstOrderForm, K: np.ndarray, n: int) -> FirstOrderForm:
@@ -148,8 +169,10 @@ def to_statespace(system: SecondOrderSystem, outputs=None, derivative_inputs: st
 
     Parameters
     ----------
-    system : SecondOrderSystem
-        A dense (reduced) frozen model: :func:`vtiss.frequency.reduction.reduce_track` ``.system``.
+    system : SecondOrderSystem or BalancedSystem
+        A dense (reduced) frozen model: :func:`vtiss.frequency.reduction.reduce_track` ``.system``
+        (states named after the coordinates), or a balanced model from
+        :func:`vtiss.frequency.balanced.reduce_model` (states ``balanced_{i}``, ``rigid_longitudinal``).
     outputs : sequence of str, optional
         Output names (default all).
     derivative_inputs : {"auto", "always", "never"}
