@@ -5,7 +5,6 @@ integrates in time (HHT); the frequency domain holds the wheels at fixed positio
 exact sparse FRF. Car-body and bogie outputs must agree (issue: within 2 % harmonic, +-1.5 dB PSD).
 """
 
-import numpy as np
 import pytest
 
 from tests.conftest import load_example

@@ -51,6 +51,8 @@ def test_frf_grid_and_plot(tmp_path, capsys):
         (["psd", "--spectrum", "nope", "--output", "car_az"], "valid spectra"),
         (["psd", "--speed", "-5", "--spectrum", "china-hsr", "--output", "car_az"], "--speed = -5.0 km/h"),
         (["bench", "--repeats", "0"], "--repeats = 0: must be >= 1"),
+        (["bench", "--frequency", "--max-states", "800"], "intermediate_states = 700: must be a whole number > max_states = 800"),
+        (["bench", "--frequency", "--max-states", "1"], "max_states = 1: must be a whole number >= 2"),
     ],
 )
 def test_bad_input_fails_with_a_clear_message(capsys, argv, message):
@@ -83,3 +85,19 @@ def test_modes_flexible_uses_the_rigid_json_structure(capsys):
     fb = next(m for m in flexible["modes"] if m["label"].startswith("car body bounce"))
     rb = next(m for m in rigid["modes"] if m["label"].startswith("car body bounce"))
     assert fb["frequency_hz"] == pytest.approx(rb["frequency_hz"], rel=1e-2)
+
+
+@pytest.mark.slow
+def test_frequency_benchmark_json_schema_and_agreement():
+    # The JSON keys, on a small configuration (6 slabs, 300 -> 200 states, 200
+    # frequencies) so that it runs in ~45 s; the reduced PSD is compared with the full sparse
+    # PSD computed in the same call (measured 1.9e-2 of each output's PSD peak at this small
+    # size; 0.02 % on the default 9-slab, 700 -> 400 case).
+    from vtiss.frequency.bench import frequency_benchmark
+
+    out = frequency_benchmark(n_slabs=6, max_states=200, intermediate_states=300, n_frequencies=200, frf_points=30, target=None)
+    assert set(out) >= {"outputs", "frequencies", "wall_s", "full_sparse_wall_s", "states", "max_rel_err_vs_full"}
+    assert out["outputs"] >= 10 and out["frequencies"] == 200 and out["states"] <= 200
+    assert out["wall_s"] > 0 and out["full_sparse_wall_s"] > 0
+    assert out["max_rel_err_vs_full"] <= 5e-2
+    assert out["details"]["intermediate_states"] == 300

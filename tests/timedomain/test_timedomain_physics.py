@@ -5,7 +5,6 @@ import pytest
 
 from vtiss.irregularity import DipIrregularity, HarmonicIrregularity
 from vtiss.timedomain import simulate
-from vtiss.track import SlabTrack
 
 SPEED = 350 / 3.6
 

@@ -16,10 +16,13 @@ def register(subparsers) -> None:
         description="Default: the time-domain reference case (huo-dai-2019, 350 km/h, TB/T 3352 seed 1, 1 s, dt 1e-4 s, "
         "all outputs) timed as the median of --repeats runs, beside the naive baseline that re-assembles and solves the "
         "global matrices every step. --frequency: PSD of 12 outputs at 2000 frequencies for the coupled model (huo-dai-2019, 9 slabs, "
-        "china-hsr, 350 km/h) by the reduced path, with the full sparse path's time and the reduction's error.",
+        "china-hsr, 350 km/h) by the reduced path (dual interpolation to --intermediate-states second-order states, then weighted balanced truncation to --max-states), "
+        "with the full sparse path's time, the reduction's FRF error and the smallest state count that meets 1 %.",
     )
     p.add_argument("--frequency", action="store_true", help="frequency-domain benchmark")
     p.add_argument("--max-states", type=int, default=400, metavar="N", help="--frequency: state budget of the reduced model (default 400)")
+    p.add_argument("--intermediate-states", type=int, default=700, metavar="N",
+                   help="--frequency: states of the second-order intermediate model that is balanced down to --max-states (default 700)")
     p.add_argument("--repeats", type=int, default=3, metavar="N", help="time-domain: runs to take the median of (default 3)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(func=run)
@@ -29,7 +32,7 @@ def run(args: argparse.Namespace) -> int:
     if args.frequency:
         from vtiss.frequency.bench import frequency_benchmark
 
-        out = frequency_benchmark(max_states=args.max_states)
+        out = frequency_benchmark(max_states=args.max_states, intermediate_states=args.intermediate_states)
         if args.json:
             print_json(out)
             return 0

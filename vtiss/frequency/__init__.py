@@ -2,7 +2,8 @@
 
 Modules: :mod:`~vtiss.frequency.frozen` (the second-order LTI system with named inputs and
 outputs), :mod:`~vtiss.frequency.frf` (exact sparse FRF, irregularity components with wheelset
-lags), :mod:`~vtiss.frequency.reduction` (track reduction for dense tools),
+lags), :mod:`~vtiss.frequency.reduction` (first reduction stage: dual interpolation of the track),
+:mod:`~vtiss.frequency.balanced` (second stage: weighted balanced truncation to <= 400 states),
 :mod:`~vtiss.frequency.statespace` (``control.StateSpace``), :mod:`~vtiss.frequency.psd`
 (output PSDs and band rms), :mod:`~vtiss.frequency.modes` (coupled modes, speed sweep),
 :mod:`~vtiss.frequency.bench` (the frequency benchmark). See docs/frequency.md.

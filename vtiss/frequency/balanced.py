@@ -277,6 +277,14 @@ def balance(reduced: ReducedSystem, max_states: int = 400, fmax: float = 500.0, 
         weight = min(1.0, 10 * weight)
 
 
+def check_budgets(max_states, intermediate_states) -> None:
+    """Refuse state budgets that cannot work: whole numbers, 2 <= max_states < intermediate_states."""
+    if int(max_states) != max_states or max_states < 2:
+        raise ParameterError(f"max_states = {max_states!r}: must be a whole number >= 2")
+    if int(intermediate_states) != intermediate_states or intermediate_states <= max_states:
+        raise ParameterError(f"intermediate_states = {intermediate_states!r}: must be a whole number > max_states = {max_states}")
+
+
 def reduce_model(full, max_states: int = 400, intermediate_states: int = INTERMEDIATE_STATES, fmax: float = 500.0,
                  fmax_vehicle: float = 200.0, **balance_options) -> BalancedSystem:
     """Two-stage reduction of a sparse frozen model to ``max_states`` first-order states.
@@ -284,7 +292,6 @@ def reduce_model(full, max_states: int = 400, intermediate_states: int = INTERME
     Stage 1: :func:`vtiss.frequency.reduction.reduce_track` to ``intermediate_states``
     (second order, physical); stage 2: :func:`balance`. See the module docstring.
     """
-    if int(intermediate_states) != intermediate_states or intermediate_states <= max_states:
-        raise ParameterError(f"intermediate_states = {intermediate_states!r}: must be a whole number > max_states = {max_states}")
+    check_budgets(max_states, intermediate_states)
     intermediate = reduce_track(full, fmax=fmax, max_states=int(intermediate_states), fmax_vehicle=fmax_vehicle)
     return balance(intermediate, max_states=max_states, fmax=fmax, fmax_vehicle=fmax_vehicle, **balance_options)

@@ -27,7 +27,7 @@ import numpy as np
 from vtiss.coupled import CoupledModel
 from vtiss.frequency.frozen import frozen
 from vtiss.frequency.psd import output_psd
-from vtiss.frequency.balanced import INTERMEDIATE_STATES, Balancer, reduce_model
+from vtiss.frequency.balanced import INTERMEDIATE_STATES, Balancer, check_budgets, reduce_model
 from vtiss.frequency.reduction import measure_error
 
 #: The benchmark's outputs (>= 10, as the issue asks): car body, bogies, forces, rail.
@@ -44,6 +44,7 @@ def frequency_benchmark(params=None, n_frequencies: int = 2000, max_states: int 
     from vtiss.params import load_preset
     from vtiss.track import SlabTrack
 
+    check_budgets(max_states, intermediate_states)  # before the model is built
     params = params or load_preset("huo-dai-2019")
     track = SlabTrack(params.track, n_slabs=n_slabs)
     model = CoupledModel(params, track, speed)

@@ -21,7 +21,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-import scipy.sparse as sparse
 
 from vtiss.errors import ParameterError
 from vtiss.frequency.frf import check_frequencies, component_inputs, component_response

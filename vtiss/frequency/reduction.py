@@ -1,5 +1,9 @@
 """Reduction of the track for dense tools: output-driven tangential (dual) interpolation.
 
+This is the first of two stages: it gives a physical second-order model (used for the coupled
+modes), which :mod:`vtiss.frequency.balanced` truncates further (700 -> 400 states at the same
+0.23 % on the acceptance case).
+
 The vehicle's 30 DOFs are kept exactly; only the track coordinates are projected,
 x_track = V eta, with V real and orthonormal (Galerkin: M_r = T^T M T etc., T = diag(I, V)).
 
