@@ -101,3 +101,33 @@ def test_frequency_benchmark_json_schema_and_agreement():
     assert out["wall_s"] > 0 and out["full_sparse_wall_s"] > 0
     assert out["max_rel_err_vs_full"] <= 5e-2
     assert out["details"]["intermediate_states"] == 300
+
+
+def test_psd_with_random_lateral_creep(capsys):
+    # The exact nominal rms (full sparse, at the location) must lie inside the bounds computed
+    # on the reduced family: two different paths.
+    argv = ["psd", "--spectrum", "china-hsr", "--output", "ws1_Y_left", "car_ay", "--n", "60", "--creep-lateral-scale", "9.66e5",
+            "--creep-lateral-shape", "5", "--creep-nodes", "8", "--json"] + SMALL
+    assert cli.main(argv) == 0
+    out = json.loads(capsys.readouterr().out)
+    creep = out["creep_lateral"]
+    assert creep["location_n"] == pytest.approx(9.66e6) and creep["confidence"] == 0.99 and len(creep["nodes_n"]) == 8
+    for o in ("ws1_Y_left", "car_ay"):
+        d = out["outputs"][o]
+        assert d["rms_lower"] <= d["rms"] * (1 + 1e-6) and d["rms"] <= d["rms_upper"] * (1 + 1e-6)
+        assert len(d["psd_lower"]) == len(d["psd_upper"]) == len(d["f_hz_bounds"]) == 60
+
+
+@pytest.mark.parametrize(
+    "extra, message",
+    [
+        (["--creep-lateral-scale", "1e6"], "give both --creep-lateral-scale and --creep-lateral-shape"),
+        (["--creep-lateral-scale", "5e6", "--creep-lateral-shape", "3"], "must be > 0: reduce the scale"),
+        (["--creep-lateral-scale", "1e6", "--creep-lateral-shape", "5", "--confidence", "1"], "confidence = 1.0"),
+        (["--creep-lateral-location", "1e7"], "--creep-lateral-location needs"),
+    ],
+)
+def test_bad_random_creep_options(capsys, extra, message):
+    argv = ["psd", "--spectrum", "china-hsr", "--output", "car_ay"] + extra + SMALL
+    assert cli.main(argv) == 2
+    assert message in capsys.readouterr().err

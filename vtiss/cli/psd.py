@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import argparse
 
-from vtiss.cli.common import add_parameter_arguments, add_speed_argument, print_json
+from vtiss.cli.common import add_parameter_arguments, add_speed_argument, load_parameters, print_json, speed_m_s
 from vtiss.cli.frf import add_model_arguments, build_frozen
 from vtiss.irregularity.spectra import COMPONENTS, SPECTRUM_NAMES
 
@@ -25,6 +25,17 @@ def register(subparsers) -> None:
     p.add_argument("--band", type=float, nargs=2, metavar=("FMIN", "FMAX"), help="frequency band, Hz (default: the spectrum's validity)")
     p.add_argument("--components", nargs="+", choices=COMPONENTS, default=list(COMPONENTS), help="components included (default all four)")
     p.add_argument("--n", type=int, default=400, help="log-spaced frequencies in the band (default 400)")
+    g = p.add_argument_group("random lateral creep coefficient (seed Section 4.2)",
+                             "With --creep-lateral-scale and --creep-lateral-shape, C_Y is a t location-scale random variable "
+                             "(seed eq 41) and each output also gets the PSD band [P_d, P_u] holding --confidence of the "
+                             "probability at every frequency (eq 43), and the same quantiles of its rms. The bounds use a "
+                             "reduced model (docs/frequency.md); rms and psd stay the exact sparse values at the location.")
+    g.add_argument("--creep-lateral-scale", type=float, metavar="N", help="scale sigma of C_Y, N")
+    g.add_argument("--creep-lateral-shape", type=float, metavar="NU", help="shape (degrees of freedom) nu of C_Y")
+    g.add_argument("--creep-lateral-location", type=float, metavar="N",
+                   help="location mu of C_Y, N (default: the parameter set's contact.creep_lateral)")
+    g.add_argument("--confidence", type=float, default=0.99, help="probability held between the bounds (default 0.99)")
+    g.add_argument("--creep-nodes", type=int, default=21, metavar="K", help="values of C_Y where the PSD is computed (default 21)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.add_argument("--plot", metavar="FILE", help="write a PSD figure")
     p.set_defaults(func=run)
@@ -35,12 +46,56 @@ def compute(args: argparse.Namespace) -> dict:
     from vtiss.irregularity.spectra import get_spectrum
 
     get_spectrum(args.spectrum, "vertical")  # unknown spectrum names fail first, listing the valid ones
+    distribution = creep_distribution(args)
     system = build_frozen(args)
     system.output_index(args.output)
     band = check_band_hz(args.spectrum, system.speed, args.band, args.components)
     result = output_psd(system, args.spectrum, args.output, band=band, n=args.n, components=args.components)
     outputs = {o: {"rms": result.rms[o], "unit": result.units[o], "f_hz": result.f_hz.tolist(), "psd": result.psd[o].tolist()} for o in args.output}
-    return {"speed_kmh": float(args.speed), "spectrum": args.spectrum, "band_hz": [float(band[0]), float(band[1])], "outputs": outputs}
+    out = {"speed_kmh": float(args.speed), "spectrum": args.spectrum, "band_hz": [float(band[0]), float(band[1])], "outputs": outputs}
+    if distribution is not None:
+        out["creep_lateral"], bounds = creep_bounds(args, distribution, band)
+        for o in args.output:
+            outputs[o].update({"rms_lower": bounds.rms_lower[o], "rms_upper": bounds.rms_upper[o], "f_hz_bounds": bounds.f_hz.tolist(),
+                               "psd_lower": bounds.lower[o].tolist(), "psd_upper": bounds.upper[o].tolist(), "psd_mean": bounds.mean[o].tolist()})
+    return out
+
+
+def creep_distribution(args: argparse.Namespace):
+    """The C_Y distribution from the options, or None; checked before any model is built."""
+    from vtiss.errors import ParameterError
+    from vtiss.frequency.random_creep import CreepDistribution, creep_nodes
+
+    scale, shape = args.creep_lateral_scale, args.creep_lateral_shape
+    if scale is None and shape is None:
+        if args.creep_lateral_location is not None:
+            raise ParameterError("--creep-lateral-location needs --creep-lateral-scale and --creep-lateral-shape")
+        return None
+    if scale is None or shape is None:
+        raise ParameterError("give both --creep-lateral-scale and --creep-lateral-shape (the t distribution of C_Y)")
+    location = args.creep_lateral_location
+    if location is None:
+        location = load_parameters(args).contact.creep_lateral
+    distribution = CreepDistribution(float(location), float(scale), float(shape))
+    creep_nodes(distribution, args.confidence, args.creep_nodes)  # refuses C_Y <= 0 and bad confidence early
+    return distribution
+
+
+def creep_bounds(args: argparse.Namespace, distribution, band):
+    from vtiss.frequency.random_creep import creep_psd_bounds, reduced_creep_family
+    from vtiss.track import SlabTrack
+
+    params = load_parameters(args)
+    track = SlabTrack(params.track, n_slabs=args.slabs, rigid_slab=args.rigid_slab)
+    position = 0.5 * track.length + 10.0 if args.position is None else args.position
+    family = reduced_creep_family(params, track, speed_m_s(args), position, distribution, args.confidence,
+                                  fmax=max(60.0, 1.2 * band[1]))
+    bounds = creep_psd_bounds(family, distribution, args.spectrum, args.output, confidence=args.confidence, nodes=args.creep_nodes,
+                              band=band, n=args.n, components=args.components)
+    meta = {"distribution": "t location-scale (seed eq 41)", "location_n": distribution.location, "scale_n": distribution.scale,
+            "shape": distribution.shape, "confidence": args.confidence, "nodes_n": bounds.creep_nodes.tolist(),
+            "reduced_states": family.n_states}
+    return meta, bounds
 
 
 def run(args: argparse.Namespace) -> int:
@@ -52,8 +107,13 @@ def run(args: argparse.Namespace) -> int:
         return 0
     a, b = out["band_hz"]
     print(f"PSD response to {out['spectrum']} at {out['speed_kmh']:g} km/h, band {a:.4g}-{b:.4g} Hz (one-sided, per Hz)")
+    creep = out.get("creep_lateral")
+    if creep:
+        print(f"random C_Y: t(location {creep['location_n']:.4g} N, scale {creep['scale_n']:.4g} N, shape {creep['shape']:g}), "
+              f"bounds hold {creep['confidence']:.1%}")
     for name, d in out["outputs"].items():
-        print(f"{name:<20} rms = {d['rms']:.6g} {d['unit']}")
+        extra = f"   [{d['rms_lower']:.6g}, {d['rms_upper']:.6g}] over C_Y" if creep else ""
+        print(f"{name:<20} rms = {d['rms']:.6g} {d['unit']}{extra}")
     return 0
 
 
@@ -64,7 +124,9 @@ def plot_psd(out: dict, path) -> None:
     plt = _pyplot()
     fig, ax = plt.subplots(figsize=(8, 5))
     for name, d in out["outputs"].items():
-        ax.loglog(d["f_hz"], d["psd"], label=f"{name}: rms {d['rms']:.3g} {d['unit']}")
+        (line,) = ax.loglog(d["f_hz"], d["psd"], label=f"{name}: rms {d['rms']:.3g} {d['unit']}")
+        if "psd_lower" in d:
+            ax.fill_between(d["f_hz_bounds"], d["psd_lower"], d["psd_upper"], color=line.get_color(), alpha=0.25, lw=0)
     ax.set_xlabel("frequency (Hz)"), ax.set_ylabel("PSD (unit^2/Hz, one-sided)")
     ax.grid(True, which="both", alpha=0.3), ax.legend(fontsize=7)
     ax.set_title(f"{out['spectrum']} at {out['speed_kmh']:g} km/h")

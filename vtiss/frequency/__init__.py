@@ -5,7 +5,8 @@ outputs), :mod:`~vtiss.frequency.frf` (exact sparse FRF, irregularity components
 lags), :mod:`~vtiss.frequency.reduction` (first reduction stage: dual interpolation of the track),
 :mod:`~vtiss.frequency.balanced` (second stage: weighted balanced truncation to <= 400 states),
 :mod:`~vtiss.frequency.statespace` (``control.StateSpace``), :mod:`~vtiss.frequency.psd`
-(output PSDs and band rms), :mod:`~vtiss.frequency.modes` (coupled modes, speed sweep),
+(output PSDs and band rms), :mod:`~vtiss.frequency.random_creep` (PSD bounds over a random lateral
+creep coefficient, seed Section 4.2), :mod:`~vtiss.frequency.modes` (coupled modes, speed sweep),
 :mod:`~vtiss.frequency.bench` (the frequency benchmark). See docs/frequency.md.
 """
 
