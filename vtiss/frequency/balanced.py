@@ -110,11 +110,22 @@ class BalancedSystem:
 
     is_sparse = False
 
-    def __getattr__(self, name):
-        # The naming attributes are the intermediate system's (same inputs and outputs).
-        if name in ("inputs", "outputs", "units", "groups", "speed", "lags", "front_position", "output_index", "input_index", "info"):
-            return getattr(self.intermediate.system, name)
-        raise AttributeError(name)
+    # Naming and operating point: those of the intermediate system (same inputs and outputs).
+    inputs = property(lambda self: self.intermediate.system.inputs)
+    outputs = property(lambda self: self.intermediate.system.outputs)
+    units = property(lambda self: self.intermediate.system.units)
+    groups = property(lambda self: self.intermediate.system.groups)
+    speed = property(lambda self: self.intermediate.system.speed)
+    lags = property(lambda self: self.intermediate.system.lags)
+    front_position = property(lambda self: self.intermediate.system.front_position)
+
+    def output_index(self, names=None) -> np.ndarray:
+        """Row indices of the named outputs (all if None); unknown names list the valid ones."""
+        return self.intermediate.system.output_index(names)
+
+    def input_index(self, names=None) -> np.ndarray:
+        """Column indices of the named inputs (all if None)."""
+        return self.intermediate.system.input_index(names)
 
     def frequency_response(self, f_hz, outputs=None, inputs=None) -> np.ndarray:
         """FRF (n_outputs, n_inputs, n_f) by a direct dense solve per frequency (not modal)."""
