@@ -1,17 +1,14 @@
 """Second reduction stage (weighted balanced truncation), measured against the full sparse FRF."""
 
-import control
 import numpy as np
 import pytest
 
 from vtiss.errors import ParameterError
 from vtiss.frequency import frequency_response
 from vtiss.frequency.balanced import RIGID_STATE, Balancer, balance
-from vtiss.frequency.psd import band_rms, output_psd
+from vtiss.frequency.psd import output_psd
 from vtiss.frequency.reduction import measure_error
 from vtiss.frequency.statespace import statespace_frequency_response, to_statespace
-
-OUTPUTS = ["car_az", "car_ay", "bogie1_az", "ws1_az", "ws1_Q_left", "ws3_Y_right", "rail_left_w_ws1", "rail_right_v_ws4", "car_x"]
 
 
 def test_truncation_error_against_the_second_order_model(small_balanced, small_intermediate):
@@ -41,7 +38,7 @@ def test_rigid_state_is_kept_only_when_an_output_sees_it(small_balanced):
     n = small_balanced.n_states
     assert to_statespace(small_balanced, ["car_az", "ws1_Q_left"]).nstates == n - 1
     ss_x = to_statespace(small_balanced, ["car_x"])
-    assert ss_x.nstates == n and RIGID_STATE in ss_x.state_labels
+    assert ss_x.nstates == n and RIGID_STATE in ss_x.state_labels and ss_x.state_labels[0] == "balanced_0"
     # car_x from the vertical rail inputs at 0.05 and 0.5 Hz (a lateral input does not reach
     # car_x, by symmetry): the rigid-body state carries the quasi-static longitudinal drift.
     # Against the full sparse model, measured 2e-5; tolerance 1 %.
@@ -49,38 +46,6 @@ def test_rigid_state_is_kept_only_when_an_output_sees_it(small_balanced):
     H = frequency_response(small_balanced.full, f, ["car_x"], ["ws1_Lv", "ws1_Rv"])
     G = statespace_frequency_response(ss_x, f)[:, [0, 1], :]
     np.testing.assert_allclose(G, H, rtol=1e-2)
-
-
-def test_python_control_frf_equals_balanced_direct_solve(small_balanced):
-    ss = to_statespace(small_balanced, OUTPUTS)
-    assert isinstance(ss, control.StateSpace)
-    assert ss.state_labels[0] == "balanced_0"
-    f = np.geomspace(0.3, 600.0, 37)
-    G = statespace_frequency_response(ss, f)
-    H = frequency_response(small_balanced, f, OUTPUTS)
-    # One realisation evaluated two ways (python-control vs our dense solve with E1, E2 added):
-    # round-off only. 1e-8 of each output's largest response, the acceptance figure.
-    scale = np.abs(H).max(axis=(1, 2))[:, None, None]
-    assert np.all(np.abs(G - H) <= 1e-8 * scale)
-
-
-def test_lyapunov_variance_of_the_balanced_model_equals_integral_of_psd(small_balanced):
-    # As for the second-order model (test_frequency_statespace): white noise of two-sided
-    # intensity W on one rail input, Var(y) = C X C^T with A X + X A^T + B W B^T = 0.
-    outputs = ["car_z", "bogie1_z", "car_y"]
-    ss = to_statespace(small_balanced, outputs)
-    j = list(ss.input_labels).index("ws1_Lv")
-    W = 1e-6
-    B = ss.B[:, [j]]
-    Qn = W * B @ B.T
-    X = control.lyap(ss.A, 0.5 * (Qn + Qn.T))
-    variance_lyap = np.diag(ss.C @ X @ ss.C.T)
-    f = np.geomspace(1e-4, 2e3, 3000)
-    G = frequency_response(small_balanced, f, outputs, ["ws1_Lv"])[:, 0, :]
-    psd = 2 * W * np.abs(G) ** 2
-    variance_psd = np.array([band_rms(f, p) ** 2 + p[0] * f[0] for p in psd])
-    # Within 1 % (the acceptance figure); the quadrature argument is that of the second-order test.
-    np.testing.assert_allclose(variance_psd, variance_lyap, rtol=1e-2)
 
 
 def test_balanced_psd_matches_full_in_the_ride_band(small_balanced):

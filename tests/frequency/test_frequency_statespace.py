@@ -17,16 +17,26 @@ from vtiss.frequency.statespace import (
 OUTPUTS = ["car_az", "car_ay", "bogie1_az", "ws1_az", "ws1_Q_left", "ws3_Y_right", "rail_left_w_ws1", "rail_right_v_ws4", "car_x"]
 
 
-def test_python_control_frf_equals_direct_second_order_solve(small_reduced):
-    system = small_reduced.system
+@pytest.fixture(params=["second_order", "balanced"])
+def dense_model(request):
+    """The two dense model kinds to_statespace takes: the 200-state second-order reduced model
+    and a 180-state balanced one (vtiss.frequency.balanced)."""
+    if request.param == "second_order":
+        return request.getfixturevalue("small_reduced").system
+    return request.getfixturevalue("small_balanced")
+
+
+def test_python_control_frf_equals_direct_second_order_solve(dense_model):
+    system = dense_model
     ss = to_statespace(system, OUTPUTS)
     assert isinstance(ss, control.StateSpace)
     f = np.geomspace(0.3, 600.0, 37)
     G = statespace_frequency_response(ss, f)
     H = frequency_response(system, f, OUTPUTS)
     # Same linear system, two realisations (first-order with absorbed input derivatives vs the
-    # second-order solve): they differ only by round-off, amplified by the condition of A
-    # (~1e6 here). 1e-8 relative to each output's largest response (the acceptance figure).
+    # second-order solve; for the balanced model, python-control's evaluation vs our dense solve
+    # with E1, E2 added): they differ only by round-off, amplified by the condition of A (~1e6
+    # here). 1e-8 relative to each output's largest response (the acceptance figure).
     scale = np.abs(H).max(axis=(1, 2))[:, None, None]
     assert np.all(np.abs(G - H) <= 1e-8 * scale)
 
@@ -56,10 +66,10 @@ def test_sparse_model_is_refused(small_frozen):
         to_statespace(small_frozen, ["car_az"])
 
 
-def test_lyapunov_variance_equals_integral_of_psd(small_reduced):
+def test_lyapunov_variance_equals_integral_of_psd(dense_model):
     # White noise of two-sided intensity W on one rail input (E[w(t) w(t+u)] = W delta(u)):
     # one-sided PSD per Hz 2 W. Var(y) = C X C^T with A X + X A^T + B W B^T = 0.
-    system = small_reduced.system
+    system = dense_model
     outputs = ["car_z", "bogie1_z", "car_y"]
     ss = to_statespace(system, outputs)
     j = list(ss.input_labels).index("ws1_Lv")
