@@ -102,13 +102,14 @@ class CreepFamily:
         self.systems = tuple(frozen(CoupledModel(params.replace(**{"contact.creep_lateral": x}), track, speed), position)
                              for x in (self.low, self.high))
 
-    def _weights(self, creep_lateral: float):
+    def weights(self, creep_lateral: float) -> tuple[float, float]:
+        """Interpolation weights (w_low, w_high) of C_Y = ``creep_lateral`` N."""
         t = (float(creep_lateral) - self.low) / (self.high - self.low)
         return 1.0 - t, t
 
     def system(self, creep_lateral: float) -> SecondOrderSystem:
         """The sparse frozen model at C_Y = ``creep_lateral`` N (exact: the model is affine in C_Y)."""
-        return interpolate(self.systems, self._weights(creep_lateral))
+        return interpolate(self.systems, self.weights(creep_lateral))
 
 
 def interpolate(systems, weights) -> SecondOrderSystem:
@@ -146,7 +147,7 @@ class ReducedCreepFamily:
 
     def system(self, creep_lateral: float) -> SecondOrderSystem:
         """Dense reduced model at C_Y = ``creep_lateral`` N."""
-        return interpolate(self.systems, self.family._weights(creep_lateral))
+        return interpolate(self.systems, self.family.weights(creep_lateral))
 
 
 @dataclass(frozen=True)
