@@ -36,11 +36,8 @@ def compute(nodes: int = 21, n: int = 300) -> dict:
     low = bounds.f_hz <= LOW_BAND_HZ
     # Does a larger C_Y enlarge the low-frequency response (the seed's claim)? Ratio of the
     # PSD integrals over 0-16.5 Hz at the highest and the lowest represented C_Y.
-    from vtiss.frequency.psd import FastComponentResponse, input_psd
-
     def low_band_power(creep):
-        H = FastComponentResponse(family.system(creep), OUTPUTS)(bounds.f_hz)
-        S = sum(np.abs(H[c]) ** 2 * input_psd("china-hsr", c, bounds.f_hz, SPEED_KMH / 3.6)[None, :] for c in H)
+        S = family.psd(creep, "china-hsr", OUTPUTS, bounds.f_hz)
         return np.trapezoid(S[:, low], bounds.f_hz[low], axis=1)
 
     ratio = low_band_power(bounds.creep_nodes[-1]) / low_band_power(bounds.creep_nodes[0])

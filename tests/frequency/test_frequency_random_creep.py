@@ -7,7 +7,7 @@ import scipy.sparse as sparse
 from vtiss.coupled import CoupledModel
 from vtiss.errors import ParameterError
 from vtiss.frequency import frozen
-from vtiss.frequency.psd import FastComponentResponse, input_psd, output_psd
+from vtiss.frequency.psd import output_psd
 from vtiss.frequency.random_creep import (
     CreepDistribution,
     CreepFamily,
@@ -82,8 +82,7 @@ def test_bounds_equal_the_psd_at_the_creep_quantiles_where_it_is_monotone(reduce
     q = distribution.quantile([0.005, 0.995])
 
     def psd(creep):
-        H = FastComponentResponse(reduced_family.system(creep), OUTPUTS)(f)
-        return sum(np.abs(H[c]) ** 2 * input_psd("china-hsr", c, f, SPEED)[None, :] for c in H)
+        return reduced_family.psd(creep, "china-hsr", OUTPUTS, f)
 
     S_nodes = np.stack([psd(c) for c in bounds.creep_nodes])
     d = np.diff(S_nodes, axis=0)
@@ -105,8 +104,7 @@ def test_bounds_lie_within_the_psd_range_and_collapse_for_a_narrow_distribution(
     f = bounds.f_hz
 
     def psd(creep):
-        H = FastComponentResponse(reduced_family.system(creep), OUTPUTS)(f)
-        return sum(np.abs(H[c]) ** 2 * input_psd("china-hsr", c, f, SPEED)[None, :] for c in H)
+        return reduced_family.psd(creep, "china-hsr", OUTPUTS, f)
 
     S_nodes = np.stack([psd(c) for c in bounds.creep_nodes])
     for i, o in enumerate(OUTPUTS):

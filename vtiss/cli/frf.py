@@ -19,17 +19,23 @@ def add_model_arguments(p: argparse.ArgumentParser) -> None:
                    help="position of wheelset 1 in the window, m (default: window middle + 10 m)")
 
 
+def build_window(args: argparse.Namespace):
+    """(parameters, track window, position of wheelset 1 in m) described by the options."""
+    from vtiss.track import SlabTrack
+
+    params = load_parameters(args)
+    track = SlabTrack(params.track, n_slabs=args.slabs, rigid_slab=args.rigid_slab)
+    position = 0.5 * track.length + 10.0 if args.position is None else args.position
+    return params, track, position
+
+
 def build_frozen(args: argparse.Namespace):
     """The sparse frozen model described by the command-line options."""
     from vtiss.coupled import CoupledModel
     from vtiss.frequency import frozen
-    from vtiss.track import SlabTrack
 
-    params = load_parameters(args)
-    speed = speed_m_s(args)
-    track = SlabTrack(params.track, n_slabs=args.slabs, rigid_slab=args.rigid_slab)
-    position = 0.5 * track.length + 10.0 if args.position is None else args.position
-    return frozen(CoupledModel(params, track, speed), position)
+    params, track, position = build_window(args)
+    return frozen(CoupledModel(params, track, speed_m_s(args)), position)
 
 
 def register(subparsers) -> None:

@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 
 from vtiss.cli.common import add_parameter_arguments, add_speed_argument, load_parameters, print_json, speed_m_s
-from vtiss.cli.frf import add_model_arguments, build_frozen
+from vtiss.cli.frf import add_model_arguments, build_frozen, build_window
 from vtiss.irregularity.spectra import COMPONENTS, SPECTRUM_NAMES
 
 
@@ -83,11 +83,8 @@ def creep_distribution(args: argparse.Namespace):
 
 def creep_bounds(args: argparse.Namespace, distribution, band):
     from vtiss.frequency.random_creep import creep_psd_bounds, reduced_creep_family
-    from vtiss.track import SlabTrack
 
-    params = load_parameters(args)
-    track = SlabTrack(params.track, n_slabs=args.slabs, rigid_slab=args.rigid_slab)
-    position = 0.5 * track.length + 10.0 if args.position is None else args.position
+    params, track, position = build_window(args)
     family = reduced_creep_family(params, track, speed_m_s(args), position, distribution, args.confidence,
                                   fmax=max(60.0, 1.2 * band[1]))
     bounds = creep_psd_bounds(family, distribution, args.spectrum, args.output, confidence=args.confidence, nodes=args.creep_nodes,

@@ -50,7 +50,7 @@ second-order intermediate model, and a balanced model has no M, C, K.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 import scipy.linalg as sla
@@ -92,12 +92,15 @@ class BalancedSystem:
         The second-order model that was balanced.
     out_of_band_weight : float
         The regularising weight that gave a stable model.
+    balancer : Balancer
+        The balancing it was truncated from (truncate it to other sizes without recomputing).
     """
 
     form: FirstOrderForm
     hankel_values: np.ndarray
     intermediate: ReducedSystem
     out_of_band_weight: float
+    balancer: object = field(default=None, repr=False, compare=False)
 
     @property
     def full(self):
@@ -246,7 +249,7 @@ class Balancer:
             Cr = np.hstack([Cr, (form.C @ v0)[:, None]])
             states.append(RIGID_STATE)
         out = FirstOrderForm(Ar, Br, Cr, form.D, form.E1, form.E2, tuple(states), form.inputs, form.outputs)
-        return BalancedSystem(out, hsv, self.reduced, self.weight)
+        return BalancedSystem(out, hsv, self.reduced, self.weight, self)
 
 
 def balance(reduced: ReducedSystem, max_states: int = 400, fmax: float = 500.0, fmax_vehicle: float = 200.0,

@@ -27,7 +27,7 @@ import numpy as np
 from vtiss.coupled import CoupledModel
 from vtiss.frequency.frozen import frozen
 from vtiss.frequency.psd import output_psd
-from vtiss.frequency.balanced import INTERMEDIATE_STATES, Balancer, check_budgets, reduce_model
+from vtiss.frequency.balanced import INTERMEDIATE_STATES, check_budgets, reduce_model
 from vtiss.frequency.reduction import measure_error
 
 #: The benchmark's outputs (>= 10, as the issue asks): car body, bogies, forces, rail.
@@ -94,9 +94,9 @@ def frequency_benchmark(params=None, n_frequencies: int = 2000, max_states: int 
         details["intermediate_frf_error"] = {k: v for k, v in measure_error(intermediate, f, reference=frf["reference"]).items() if k in keys}
         if target:
             # The smallest budget meeting the acceptance figure: truncate the same balancing at
-            # growing sizes (the Gramians are computed once) and measure each on the same grid.
+            # growing sizes (its Gramians are reused) and measure each on the same grid.
             t0 = time.perf_counter()
-            balancer = Balancer(intermediate, weight=reduced.out_of_band_weight)
+            balancer = reduced.balancer
             found = None
             for n in range(target_step * 10, intermediate.n_states, target_step):
                 candidate = balancer.truncate(n)

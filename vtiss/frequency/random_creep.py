@@ -149,6 +149,12 @@ class ReducedCreepFamily:
         """Dense reduced model at C_Y = ``creep_lateral`` N."""
         return interpolate(self.systems, self.family.weights(creep_lateral))
 
+    def psd(self, creep_lateral: float, spectrum: str, outputs, f_hz, components=COMPONENTS) -> np.ndarray:
+        """(n_outputs, n_f) one-sided PSD at C_Y = ``creep_lateral`` N, components uncorrelated."""
+        base = self.systems[0]
+        H = FastComponentResponse(self.system(creep_lateral), outputs)(f_hz, components)
+        return sum(np.abs(H[c]) ** 2 * input_psd(spectrum, c, f_hz, base.speed)[None, :] for c in components)
+
 
 @dataclass(frozen=True)
 class CreepPSDBounds:
@@ -267,14 +273,8 @@ def creep_psd_bounds(family: ReducedCreepFamily, distribution: CreepDistribution
     band = check_band_hz(spectrum, base.speed, band, components)
     f = log_grid(band, n)
     names = tuple(base.outputs[i] for i in base.output_index(outputs))
-    spectra = {c: input_psd(spectrum, c, f, base.speed) for c in components}
-
-    def psd_at(creep):
-        H = FastComponentResponse(family.system(creep), names)(f, components)
-        return sum(np.abs(H[c]) ** 2 * spectra[c][None, :] for c in components)  # (n_out, n_f)
-
-    S_nodes = np.stack([psd_at(c) for c in x])  # (nodes, n_out, n_f)
-    S0 = psd_at(distribution.location)
+    S_nodes = np.stack([family.psd(c, spectrum, names, f, components) for c in x])  # (nodes, n_out, n_f)
+    S0 = family.psd(distribution.location, spectrum, names, f, components)
     if not (np.all(np.isfinite(S_nodes)) and np.all(np.isfinite(S0))):
         raise ParameterError("creep_psd_bounds: non-finite PSD (an unstable reduced model at some C_Y)")
     S = PchipInterpolator(x, S_nodes, axis=0)(np.clip(levels, x[0], x[-1]))  # (levels, n_out, n_f)
