@@ -60,3 +60,34 @@ def test_a_wrong_psd_is_outside(runs):
     f_ref = np.geomspace(0.46, 45.0, 800)
     out = band_comparison(*runs, f_ref, 1.3 * psd(f_ref)[None, :], SEGMENT_S)
     assert out["fraction_inside"][0] <= 2 / 19
+
+
+def test_chi_square_test_holds_its_level_under_no_error():
+    # Reference: the nominal level itself. 4000 synthetic campaigns of 64 runs x 19 bands whose band
+    # powers are normal with the reference's mean (no error, only sampling): the fraction with
+    # p < 0.05 must be 0.05 and with p < 0.5 must be 0.5. Binomial standard error over 4000 trials:
+    # 0.0034 at 0.05, 0.0079 at 0.5; tolerance 3.5 of them. Measured (seed 7): 0.0478 and 0.4985.
+    # Summing z^2 directly on chi2(19) is biased (z is t with 63 dof, E z^2 = 63/61): 0.064 measured.
+    from vtiss.campaign.validation import chi_square_test
+
+    rng = np.random.default_rng(7)
+    powers = 10.0 + rng.standard_normal((4000, RUNS, 19))
+    z = (10.0 - powers.mean(axis=1)) / (powers.std(axis=1, ddof=1) / np.sqrt(RUNS))
+    statistic, p = chi_square_test(z, RUNS)
+    assert statistic.shape == p.shape == (4000,)
+    assert np.mean(p < 0.05) == pytest.approx(0.05, abs=3.5 * 0.0034)
+    assert np.mean(p < 0.5) == pytest.approx(0.5, abs=3.5 * 0.0079)
+    # Closed form for one trial: all z = 0 gives q = 0, X^2 = 0, p = 1.
+    assert chi_square_test(np.zeros(19), RUNS)[1] == pytest.approx(1.0, abs=1e-12)
+
+
+def test_chi_square_separates_chance_from_bias(runs):
+    f_ref = np.geomspace(0.46, 45.0, 800)
+    right = band_comparison(*runs, f_ref, psd(f_ref)[None, :], SEGMENT_S)
+    wrong = band_comparison(*runs, f_ref, 1.05 * psd(f_ref)[None, :], SEGMENT_S)
+    # The known PSD: its one 95 % miss (18/19 inside) is chance: X^2 = 17.3 on 19 bands, p = 0.57
+    # (measured); the threshold 0.05 is the test's level. 5 % more power (+0.21 dB, the size of
+    # the validation campaign's misses) is a bias: 14/19 inside, 16/19 Bonferroni, but X^2 = 83.5,
+    # p = 4.6e-10 (measured), far below the 1e-6 asserted.
+    assert right["chi_square_p"][0] > 0.05
+    assert wrong["chi_square_p"][0] < 1e-6

@@ -7,7 +7,8 @@ For every (speed, C_Y) of a time-domain campaign, over its irregularity seeds:
   the spectrum's validity band, at the campaign's position (``positions = 1``, full sparse path)
   or averaged over ``positions`` positions in one slab cell;
 * the 1/3-octave comparison of :func:`vtiss.campaign.validation.band_comparison` (95 % sampling
-  interval of the mean over the runs, and Bonferroni intervals for "every band"), with band
+  interval of the mean over the runs, Bonferroni intervals for "every band", and the chi-square
+  test of the bands' z-scores, bias against chance), with band
   amplitudes by eq 44 (band rms, :mod:`vtiss.statistics.bands`) of both;
 * the distribution of the per-run maxima (GEV) and its 99 % quantile with a bootstrap interval
   (:func:`vtiss.statistics.extremes.maxima_statistics`), when there are at least 20 runs.
@@ -66,6 +67,8 @@ def compare(spec, ds, confidence: float = 0.95, maxima_level: float = 0.99, boot
                 "frequency_domain_band_amplitude": np.sqrt(cmp["frequency_domain"][k]).tolist(),
                 "frequency_domain_raw_band_amplitude": np.sqrt(cmp["frequency_domain_raw"][k]).tolist(),
                 "ratio_db": cmp["ratio_db"][k].tolist(), "z": cmp["z"][k].tolist(),
+                "chi_square": float(cmp["chi_square"][k]), "chi_square_dof": int(cmp["centres_hz"].size),
+                "chi_square_p": float(cmp["chi_square_p"][k]),
                 "time_domain_rms_mean": float(np.mean(ds.rms.values[m, i, j, done, k])),
                 "frequency_domain_rms": float(np.sqrt(np.sum(cmp["frequency_domain"][k]))),
                 "maxima": extremes,
@@ -88,10 +91,13 @@ def markdown(entries: list[dict]) -> list[str]:
                   f"C_Y = {e['creep_lateral_n']:.4g} N, {e['runs']} runs",
                   "", f"Band amplitudes by eq 44 (band rms) in 1/3-octave bands {e['band_hz'][0]:g}-{e['band_hz'][1]:g} Hz; the "
                   f"frequency-domain value ({_where(e['reference_positions'])}) is seen through the Welch window; inside = within the {e['confidence']:.0%} sampling "
-                  "interval of the time-domain mean (Bonferroni: all bands at once)."]
+                  "interval of the time-domain mean (Bonferroni: all bands at once); X^2 = sum of the bands' z-scores squared (through the "
+                  "t distribution), p = its chi-square probability if time and frequency domain agree and only sampling separates them "
+                  "(p < 0.05: a real difference, not chance)."]
         for name, d in e["outputs"].items():
             lines += ["", f"**{name}**: {d['bands_inside']}/{d['bands']} bands inside the {e['confidence']:.0%} interval, "
-                      f"{d['bands_inside_family']}/{d['bands']} inside the Bonferroni interval; rms over the band: time "
+                      f"{d['bands_inside_family']}/{d['bands']} inside the Bonferroni interval; z-scores against chance: "
+                      f"X^2 = {d['chi_square']:.1f} on {d['chi_square_dof']} bands, p = {d['chi_square_p']:.2g}; rms over the band: time "
                       f"{d['time_domain_rms_mean']:.4g}, frequency {d['frequency_domain_rms']:.4g} {d['unit']}.",
                       "", f"| band centre (Hz) | time domain ({d['unit']}) | interval | frequency domain | ratio (dB) | z |", "|---|---|---|---|---|---|"]
             for c, a, (lo, hi), r, db, z in zip(d["centres_hz"], d["time_domain_band_amplitude"], d["time_domain_band_amplitude_interval"],

@@ -21,6 +21,17 @@ and each run's Welch PSD. The comparison, per 1/3-octave band (:mod:`vtiss.stati
   (independent bands), so "inside in every band" is also judged with Bonferroni intervals,
   per-band level 1 - (1 - c) / n_bands, which hold every band with probability >= c
   (``inside_family``).
+* **Bias or chance**: the per-band counts cannot tell a small systematic error from bad luck, so
+  the z-scores z_b = (reference - mean) / (s / sqrt(n)) of one output are also tested together
+  against "no error" (:func:`chi_square_test`). Under that hypothesis each z_b is Student t with
+  n - 1 degrees of freedom (exactly so for normal band powers, and by the central limit theorem
+  otherwise), so q_b = Phi^-1(F_t(z_b)) is standard normal, and X^2 = sum_b q_b^2 over the B bands is
+  chi-square with B degrees of freedom if the bands are independent (distinct frequencies of a
+  stationary process are asymptotically uncorrelated in the Welch estimate; adjacent 1/3-octave
+  bands share only the window's leakage, one 1/T wide). The p-value P(chi2_B >= X^2) is small
+  when the reference misses by more than chance allows, in any pattern (one band far out or many a
+  little). Converting through the t distribution, rather than summing z^2 directly, keeps the test
+  exact for small n (E z^2 = (n-1)/(n-3), 3 % above 1 at n = 64).
 """
 
 from __future__ import annotations
@@ -52,6 +63,21 @@ def expected_welch(f_ref: np.ndarray, psd_ref: np.ndarray, f_out: np.ndarray, se
     return (values @ kernel.T).reshape(np.shape(psd_ref)[:-1] + (np.size(f_out),))
 
 
+def chi_square_test(z: np.ndarray, runs: int) -> tuple[np.ndarray, np.ndarray]:
+    """(X^2, p-value), each (...,): the z-scores over the last axis against "no error" (module docstring).
+
+    Parameters
+    ----------
+    z : (..., n_bands) z-scores (reference - mean) / standard error of the mean over ``runs`` runs.
+    runs : number of runs (>= 2).
+    """
+    z = np.asarray(z, dtype=float)
+    # Phi^-1(F_t(z)) through the survival functions on the upper side, so |z| ~ 10 does not round to 1.
+    q = np.where(z < 0, stats.norm.ppf(stats.t.cdf(z, runs - 1)), -stats.norm.ppf(stats.t.sf(z, runs - 1)))
+    statistic = np.sum(q**2, axis=-1)
+    return statistic, stats.chi2.sf(statistic, z.shape[-1])
+
+
 def band_comparison(f_welch, psd_runs, f_ref, psd_ref, segment_s: float, band=(0.5, 30.0), confidence: float = 0.95) -> dict:
     """Time-domain runs against the frequency-domain PSD in 1/3-octave bands (module docstring).
 
@@ -69,7 +95,7 @@ def band_comparison(f_welch, psd_runs, f_ref, psd_ref, segment_s: float, band=(0
     ``frequency_domain`` (through the window), ``frequency_domain_raw``, ``inside``, ``ratio_db``
     (10 log10 mean / frequency_domain), ``lower_family``, ``upper_family``, ``inside_family``
     (Bonferroni), ``z`` ((reference - mean) / standard error) — and ``edges_hz``, ``centres_hz``, ``runs``,
-    ``fraction_inside`` (n_outputs,).
+    ``fraction_inside``, ``chi_square``, ``chi_square_p`` (n_outputs,; :func:`chi_square_test`).
     """
     psd_runs = np.asarray(psd_runs, dtype=float)
     n = psd_runs.shape[0]
@@ -85,8 +111,10 @@ def band_comparison(f_welch, psd_runs, f_ref, psd_ref, segment_s: float, band=(0
     raw = band_integral(fine, np.exp(np.stack([np.interp(np.log(fine), np.log(f_ref), np.log(row)) for row in psd_ref])), edges)
     inside = (reference >= mean - half) & (reference <= mean + half)
     inside_family = (reference >= mean - family) & (reference <= mean + family)
+    z = (reference - mean) / sem
+    chi_square, chi_square_p = chi_square_test(z, n) if n > 1 else (np.full(mean.shape[:-1], np.nan),) * 2
     return {"edges_hz": edges, "centres_hz": np.sqrt(edges[:-1] * edges[1:]), "runs": n, "confidence": confidence,
             "mean": mean, "lower": mean - half, "upper": mean + half, "frequency_domain": reference,
             "frequency_domain_raw": raw, "inside": inside, "ratio_db": 10 * np.log10(mean / reference),
             "fraction_inside": inside.mean(axis=-1), "lower_family": mean - family, "upper_family": mean + family,
-            "inside_family": inside_family, "z": (reference - mean) / sem}
+            "inside_family": inside_family, "z": z, "chi_square": chi_square, "chi_square_p": chi_square_p}
