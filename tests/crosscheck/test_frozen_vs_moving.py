@@ -39,6 +39,23 @@ def test_harmonic_steady_state_matches_frf(preset, wavelength):
     assert max(out[n]["position_spread"] for n in BODY_OUTPUTS) < 6e-4
 
 
+def test_wheel_force_at_25_hz_needs_the_fine_step(preset):  # 15 s
+    # Why docs/campaigns/td_validation.toml runs at dt = 1e-4 s (docs/campaign.md, cause (d)): a
+    # 25 Hz vertical harmonic (wavelength V / 25 Hz, 1 mm, dynamic wheel force 41 kN, below the
+    # 61.7 kN static load so the contact stays closed), the moving model on the reduced track against
+    # the frozen FRF. Measured power ratio: +0.015 dB at 1e-4 s (exact track +0.014 dB); +0.397 dB at
+    # 6.468e-4 s, the coarsest step the dt guard allows at 350 km/h. Tolerance at 1e-4 s: 0.07 dB,
+    # the 64-run campaign's interval half-width in this band (4.5x the measured); at the coarse
+    # step the error must exceed that interval (it is what put the campaign's wheel force outside).
+    import math
+
+    ratios = {dt: 20 * math.log10(harmonic_crosscheck(preset, SPEED, SPEED / 25.0, outputs=("ws1_Q_left",), dt=dt,
+                                                      track_model="reduced")["outputs"]["ws1_Q_left"]["ratio"])
+              for dt in (1e-4, 6.468e-4)}
+    assert abs(ratios[1e-4]) <= 0.07
+    assert 0.25 <= ratios[6.468e-4] <= 0.55
+
+
 def test_example_frozen_vs_moving():
     out = load_example("frozen_vs_moving").result["outputs"]
     for name in BODY_OUTPUTS:
