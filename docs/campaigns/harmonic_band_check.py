@@ -1,6 +1,6 @@
 """The validation campaign's band misses, one effect at a time, with harmonic irregularities.
 
-At 350 km/h, for wavelengths V / f at the 1/3-octave band centres (and around the 19.6 Hz slab
+At 350 km/h, for wavelengths V / f at the 1/3-octave band centres (and around the 19.3 Hz slab
 passing), the moving model's steady state against the frozen FRF (vtiss.crosscheck.harmonic_crosscheck:
 least-squares sinusoid after a 1 s run-in, FRF averaged over 4 frozen positions across a fastener
 bay), power ratio 20 log10 |Y_td / Y_fd| in dB, under one setting:
@@ -12,7 +12,7 @@ frequency: ratio_db, phase, relative error, position spread, |Y_fd|) in the curr
 ``--amplitude`` sets the harmonic's amplitude A (default 1 mm). ``--difference`` runs each case at
 A / 2 and A and fits the difference: the
 model is linear, so that removes what does not scale with the irregularity, i.e. the static
-load's response to the slab and fastener passing (a line at V / L_slab = 19.6 Hz that a 2 s fit
+load's response to the slab and fastener passing (a line at V / L_cell = 19.3 Hz (L_cell = 8 x 0.629 m) that a 2 s fit
 window, resolution 0.5 Hz, cannot separate from 19-20 Hz), and H_td / H_fd = 2 rho(2A) - rho(A)
 with rho the complex ratio Y_td / Y_fd of one run. Keep the dynamic wheel force below the static
 wheel load, or the unilateral contact constraint releases the wheel and the run is no longer
