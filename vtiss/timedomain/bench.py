@@ -105,6 +105,10 @@ def run_time_benchmark(repeats: int = 3, duration: float = 1.0, dt: float = 1e-4
     t0 = time.perf_counter()
     reduced_system = CoupledSystem(params, track, speed, "reduced", reduced_cutoff_hz)
     reduced_build = time.perf_counter() - t0
+    # The reduced track's own kernels too, through a window shift (one every ~520 steps here): its
+    # generic shift step first loads the reduced operator's compiled row kernels (~1 s, which made
+    # the first timed reduced run an outlier: 1.83 against 1.02 and 0.99 s per simulated second).
+    run("reduced", reduced_system, length=0.06)
     walls = {"exact": [], "numpy": [], "reduced": [], "generic": []}
     for _ in range(max(1, repeats)):
         result, wall = run("sparse", label="exact")
@@ -188,6 +192,10 @@ def run_time_benchmark(repeats: int = 3, duration: float = 1.0, dt: float = 1e-4
         "reduced_wall_s_per_simulated_s": statistics.median(walls["reduced"]) / duration,
         "reduced_wall_s_runs": walls["reduced"],
         "reduced_per_step_us": statistics.median(walls["reduced"]) / duration * dt * 1e6,
+        "reduced_wall_includes": "the whole simulate() call on the prebuilt reduced system (system=...; its modes, residual "
+                                 "flexibility and configured matrices are built once, reduced_build_s and the untimed warm-up "
+                                 "run): the wheel inputs, the moving start, 0.02 s of warm-up steps, 1 s of steps (fused loop, "
+                                 "and the generic window-shift steps), recording every step and the result's assembly",
         "reduced_max_rel_err": max(reduced_errors.values()),
         "reduced_rel_err_by_output": reduced_errors,
         "reduced_rel_err_definition": "|rms(reduced) - rms(exact)| / rms(exact), same call and case, for the wheel-load fluctuation "

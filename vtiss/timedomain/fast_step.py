@@ -76,6 +76,7 @@ class FusedPath:
     def __init__(self, system, solver, law, recorder, R, Rd, Rdd, dt, window, reference):
         from vtiss.timedomain import fused_kernels as fk
         from vtiss.timedomain.contact.dalembert import dalembert_map
+        from vtiss.timedomain.row_combination import combination_csr
 
         self._fk, self.system, self.solver, self.law, self.recorder, self.window = fk, system, solver, law, recorder, window
         self.dt = float(dt)
@@ -98,7 +99,8 @@ class FusedPath:
         c = np.ascontiguousarray
         self.rows = (c(system.combination), c(system.interaction.vehicle_rows), c(system.interaction.known_rows), as64(cons), as64(creep),
                      as64(springs), as64(active), index(g["output"]), c(comb_a), c(Rv_a), c(Y), c(H_a), c(P), c(Rv_cons), c(known_cons),
-                     inverse_weights, index(g["creep"]), index(g["gravitational"]))
+                     inverse_weights, index(g["creep"]), index(g["gravitational"]), combination_csr(system.combination),
+                     combination_csr(comb_a))
         static, linear = dalembert_map(system.params, system.vehicle.coordinates.names)
         self.vehicle = (c(system.Mv), c(system.Cv), c(system.Kv), c(system.Fv, dtype=float), c(system.vehicle_inverse),
                         np.array(reference, dtype=float), static.ravel().copy(), c(linear.reshape(-1, linear.shape[-1])))

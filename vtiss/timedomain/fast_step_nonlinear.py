@@ -46,6 +46,7 @@ class NonlinearFusedPath(FusedPath):
     def __init__(self, system, solver, law, recorder, R, Rd, Rdd, dt, window, reference):
         from vtiss.timedomain import fused_nonlinear as fn
         from vtiss.timedomain.driver import MAX_NEWTON_ITERATIONS
+        from vtiss.timedomain.row_combination import combination_csr
 
         super().__init__(system, solver, law, recorder, R, Rd, Rdd, dt, window, reference)
         self._fn = fn
@@ -61,7 +62,7 @@ class NonlinearFusedPath(FusedPath):
         inter = system.interaction
         self.rows = (c(system.combination), c(inter.vehicle_rows[creep]), c(inter.known_rows), creep, normal, grav, springs, active,
                      index(g["output"]), c(comb_a), c(Rv_a), c(Y), c(H_a), c(inter.known_rows[springs]), creep, grav,
-                     c(system.row_weights, dtype=float))
+                     c(system.row_weights, dtype=float), combination_csr(system.combination), combination_csr(comb_a))
         k = law.fused_constants()
         self._law_constants = (k["grid"], k["values"], bool(k["centred"]),
                                np.array([k["speed"], k["shear_modulus"], k["friction"], k["creep_floor"]]), _SATURATIONS[law.saturation],

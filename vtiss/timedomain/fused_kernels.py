@@ -31,7 +31,8 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from vtiss.timedomain.kernels import _correct, _predict, _schur, _slave
+from vtiss.timedomain.kernels import _correct, _predict, _slave, scaled_solve
+from vtiss.timedomain.row_combination import combination_dot, combination_gram, combination_vector
 from vtiss.timedomain.track_kernels import (combine_csr, combine_interleaved, expand_slots, rows_apply, rows_dot, rows_gather3, rows_gram,
                                             rows_transpose, selected_rows_dot, selected_rows_transpose_add, skyline_solve)
 
@@ -105,7 +106,7 @@ def row_blocks(kind, dofs, exact, reduced):
     if kind == EXACT:
         S, rail_pos = exact[10], exact[11]
         unique, slot = _unique_slots(dofs, rail_pos)
-        S_u = np.ascontiguousarray(S[unique][:, unique])
+        S_u = _gather_block(S, unique, unique)
         return slot, unique, unique, unique, np.zeros((1, 1)), S_u, np.ascontiguousarray(S_u.T)
     m, G, S_rail, rail_pos, node, reach = reduced[0], reduced[7], reduced[8], reduced[9], reduced[10], reduced[11]
     unique, slot = _unique_slots(dofs, rail_pos)
@@ -126,8 +127,21 @@ def row_blocks(kind, dofs, exact, reduced):
         if marked[node[i]]:
             near[count] = i
             count += 1
-    S_u = np.ascontiguousarray(S_rail[unique][:, unique])
-    return slot, unique, near, m + unique, np.ascontiguousarray(G[unique][:, near]), S_u, np.ascontiguousarray(S_u.T)
+    S_u = _gather_block(S_rail, unique, unique)
+    return slot, unique, near, m + unique, _gather_block(G, unique, near), S_u, np.ascontiguousarray(S_u.T)
+
+
+@njit(cache=True)
+def _gather_block(matrix, rows, columns):
+    """matrix[rows][:, columns] without the intermediate copy of whole rows: ``S_rail[unique][:, unique]``
+    and ``G[unique][:, near]`` cost 48 us per rail-element change (the first copies 96 rows of 768
+    columns), these gathers 18 us (docs/performance.md)."""
+    out = np.empty((rows.size, columns.size))
+    for i in range(rows.size):
+        row = matrix[rows[i]]
+        for j in range(columns.size):
+            out[i, j] = row[columns[j]]
+    return out
 
 
 @njit(cache=True, fastmath={"reassoc", "contract"})
@@ -160,21 +174,35 @@ def _reduced_values(reduced, blk, X):
 
 
 @njit(cache=True)
-def _reduced_particular(reduced, a_M, a_C, a_K, load):
-    """Reduced track: A^-1 (M a_M + C a_C + K a_K + load) without the modal damping product.
-    With D = c_K Omega^2 + c_M I + c_C C_m, C_m a = (D a - (c_K Omega^2 + c_M) a) / c_C, so the modal
-    block is D^-1 (a_M + Omega^2 a_K - (c_K Omega^2 + c_M) a_C / c_C + load) + a_C / c_C: one product
-    with D^-1 instead of one with C_m and one with D^-1. Residual block: (a_K + load) / c_K."""
+def _reduced_particular(reduced, u_s, w_s, s, sd, sdd, track_contact, c_inertia, alpha_m, alpha_f):
+    """Reduced track: A^-1 (M a_M + C a_C + K a_K + load) without the modal damping product, with the
+    generalized-alpha step's a_M = c_inertia u~ - alpha_m s'', a_C = alpha s' - p w, a_K = alpha s and
+    load = alpha f_n (alpha = -alpha_f, p = 1 - alpha_f) formed entry by entry in the same pass (the
+    arithmetic of the array expressions they replace, without their five temporaries of the state's
+    size). With D = c_K Omega^2 + c_M I + c_C C_m, C_m a = (D a - (c_K Omega^2 + c_M) a) / c_C, so the
+    modal block is D^-1 (a_M + Omega^2 a_K - (c_K Omega^2 + c_M) a_C / c_C + load) + a_C / c_C: one
+    product with D^-1 instead of one with C_m and one with D^-1. Residual block: (a_K + load) / c_K."""
     m, omega2, Dinv, c_K, c_M, c_C = reduced[0], reduced[1], reduced[3], reduced[4], reduced[12], reduced[13]
+    p, alpha = 1.0 - alpha_f, -alpha_f
     e = np.empty(m)
-    for i in range(m):
-        e[i] = a_M[i] + omega2[i] * a_K[i] - (c_K * omega2[i] + c_M) * (a_C[i] / c_C) + load[i]
-    out = np.empty(a_M.size)
+    rate = np.empty(m)
+    out = np.empty(u_s.size)
+    for i in range(u_s.size):
+        if alpha_f != 0.0:
+            a_C, a_K, load = alpha * sd[i] - p * w_s[i], alpha * s[i], alpha * track_contact[i]
+        else:
+            a_C, a_K, load = -p * w_s[i], 0.0, 0.0
+        if i < m:
+            a_M = c_inertia * u_s[i]
+            if alpha_m != 0.0:
+                a_M = a_M - alpha_m * sdd[i]
+            rate[i] = a_C / c_C
+            e[i] = a_M + omega2[i] * a_K - (c_K * omega2[i] + c_M) * rate[i] + load
+        else:
+            out[i] = (a_K + load) / c_K
     out[:m] = selected_rows_dot(Dinv, np.arange(m), e)  # in-loop, not BLAS: no thread start-up per step
     for i in range(m):
-        out[i] += a_C[i] / c_C
-    for i in range(m, a_M.size):
-        out[i] = (a_K[i] + load[i]) / c_K
+        out[i] += rate[i]
     return out
 
 
@@ -183,13 +211,13 @@ def _kinematics(X, w0, w1, w2, comb, speed, convective):
     """Track parts of every row at three levels with the moving point's convective terms
     (:meth:`vtiss.timedomain.system.Rows.kinematics`) from the gathered values ``X`` (n_b, n_k, 3),
     and the convective rate V R' s alone (:meth:`vtiss.timedomain.system.Rows.convective_rate`;
-    zeros without ``convective``)."""
-    t = np.dot(comb, rows_apply(w0, X))
+    zeros without ``convective``). ``comb``: the combination as CSR (:mod:`vtiss.timedomain.row_combination`)."""
+    t = combination_dot(comb, rows_apply(w0, X))
     t0, t1, t2 = t[:, 0].copy(), t[:, 1].copy(), t[:, 2].copy()
     rate = np.zeros(t0.size)
     if convective:
-        d1 = np.dot(comb, rows_apply(w1, X[:, :, :2]))
-        d2 = np.dot(comb, rows_apply(w2, X[:, :, :1]))[:, 0]
+        d1 = combination_dot(comb, rows_apply(w1, X[:, :, :2]))
+        d2 = combination_vector(comb, rows_apply(w2, X[:, :, :1])[:, 0].copy())
         rate = speed * d1[:, 0]
         t1 = t1 + rate
         t2 = t2 + 2 * speed * d1[:, 1] + speed * speed * d2
@@ -258,17 +286,19 @@ def step_right_hand_sides(kind, exact, reduced, blk, vehicle, coefficients, dt, 
     u_q, v_q, w_q = _predict(q0, qd0, qdd0, dt, beta, gamma)
     u_s, v_s, w_s = _predict(s, sd, sdd, dt, beta, gamma)
     b_q = p * Fv + c_inertia * np.dot(Mv, u_q) - p * np.dot(Cv, w_q)
-    a_s = c_inertia * u_s
     if alpha_m != 0.0:
         b_q = b_q - alpha_m * np.dot(Mv, qdd0)
-        a_s = a_s - alpha_m * sdd
     if alpha_f != 0.0:
-        alpha = -alpha_f
-        b_q = b_q - alpha * (Fv - vehicle_force)
-        a_C, a_K, load = alpha * sd - p * w_s, alpha * s, alpha * track_contact
-    else:
-        a_C, a_K, load = -p * w_s, zeros_s, zeros_s
+        b_q = b_q - (-alpha_f) * (Fv - vehicle_force)
     if kind == EXACT:
+        a_s = c_inertia * u_s
+        if alpha_m != 0.0:
+            a_s = a_s - alpha_m * sdd
+        if alpha_f != 0.0:
+            alpha = -alpha_f
+            a_C, a_K, load = alpha * sd - p * w_s, alpha * s, alpha * track_contact
+        else:
+            a_C, a_K, load = -p * w_s, zeros_s, zeros_s
         if interleaved:
             b_s = combine_interleaved(exact[0], exact[1], exact[12], a_s, a_C, a_K)
         else:
@@ -277,7 +307,7 @@ def step_right_hand_sides(kind, exact, reduced, blk, vehicle, coefficients, dt, 
             b_s += load
         h = selected_rows_dot(exact[9], blk[1], b_s)  # rows of F^T = (A^-1 P)^T: r . A^-1 b
     else:
-        b_s = _reduced_particular(reduced, a_s, a_C, a_K, load)  # here already A^-1 b
+        b_s = _reduced_particular(reduced, u_s, w_s, s, sd, sdd, track_contact, c_inertia, alpha_m, alpha_f)  # here already A^-1 b
         h = _reduced_values(reduced, blk, b_s.reshape(1, b_s.size))[:, 0].copy()
     return u_q, w_q, u_s, v_s, w_s, b_q, b_s, h
 
@@ -305,7 +335,7 @@ def predicted_rows(kind, carried, blk, dofs, w0, w1, w2, comb, u_s, v_s, w_s, ze
         X_u = rows_gather3(dofs, u_s, v_s, zeros_s)
         w_values = rows_dot(dofs, w0, w_s)
     tu, _unused, conv, rate_u = _kinematics(X_u, w0, w1, w2, comb, speed, convective)
-    return predicted, tu, conv, rate_u, np.dot(comb, w_values)
+    return predicted, tu, conv, rate_u, combination_vector(comb, w_values)
 
 
 @njit(cache=True)
@@ -384,7 +414,8 @@ def run_steps(kind, exact, reduced, geometry, vehicle, rows_c, coefficients, inp
         polynomials (3, 4, 32))
     vehicle : (Mv, Cv, Kv, Fv, Av_inv, reference q, D'Alembert static (8,), D'Alembert linear (8, n_v))
     rows_c : (comb, Rv, known, cons, creep, springs, active, output, comb_a, Rv_a, Y, H_a, P, Rv_cons,
-        known_cons, inverse_weights, creep_group, gravitational_group)
+        known_cons, inverse_weights, creep_group, gravitational_group, comb and comb_a as CSR
+        (:func:`vtiss.timedomain.row_combination.combination_csr`))
     coefficients : (beta, gamma, alpha_m, alpha_f)
     inputs : (R, Rd, Rdd) per step (rows n); in warm-up R has one row and Rd, Rdd are zero.
     state : (q, qd, qdd, s, sd, sdd, forces, vehicle_force, track_contact, t), updated in place
@@ -404,7 +435,7 @@ def run_steps(kind, exact, reduced, geometry, vehicle, rows_c, coefficients, inp
     comb, Rv, known, cons, creep, springs, active = rows_c[0], rows_c[1], rows_c[2], rows_c[3], rows_c[4], rows_c[5], rows_c[6]
     output, comb_a, Rv_a, Y, H_a, P = rows_c[7], rows_c[8], rows_c[9], rows_c[10], rows_c[11], rows_c[12]
     Rv_cons, known_cons, inv_w = rows_c[13], rows_c[14], rows_c[15]
-    creep_group, grav_group = rows_c[16], rows_c[17]
+    creep_group, grav_group, comb_csr, comb_a_csr = rows_c[16], rows_c[17], rows_c[18], rows_c[19]
     beta, gamma, alpha_f = coefficients[0], coefficients[1], coefficients[3]
     R, Rd, Rdd = inputs
     q, qd, qdd, s, sd, sdd, forces, vehicle_force, track_contact, clock = state
@@ -422,6 +453,7 @@ def run_steps(kind, exact, reduced, geometry, vehicle, rows_c, coefficients, inp
         return control[0], OFF_RAIL, leading
     blk_p = row_blocks(kind, dofs_p, exact, reduced)
     zeros_s = np.zeros(s.size)
+    Rv_creep, known_springs = np.ascontiguousarray(Rv[creep]), np.ascontiguousarray(known[springs])  # constant row picks
     # Reduced track: the values of (s, s', s'') at the rows' distinct DOFs, carried from step to
     # step (the new displacement values come out of the Schur solve), recomputed from the state
     # only when a wheelset moves to another rail element. The exact track gathers them directly.
@@ -438,9 +470,11 @@ def run_steps(kind, exact, reduced, geometry, vehicle, rows_c, coefficients, inp
         rd_prev, rd_new, rdd_prev, rdd_new = Rd[i_prev], Rd[i_new], Rdd[i_prev], Rdd[i_new]
         # Slaving (the law's): contact wheels onto the rails under them, three levels.
         if convective:
-            t0, t1, t2, _rate = _kinematics(_gathered(kind, dofs_p, blk_p, carried, s, sd, sdd), w0p, w1p, w2p, comb, speed, convective)
+            t0, t1, t2, _rate = _kinematics(_gathered(kind, dofs_p, blk_p, carried, s, sd, sdd), w0p, w1p, w2p, comb_csr, speed,
+                                            convective)
         else:
-            t0, t1, t2, _rate = _kinematics(_gathered(kind, dofs_n, blk_n, carried_n, s, sd, sdd), w0n, w1n, w2n, comb, speed, convective)
+            t0, t1, t2, _rate = _kinematics(_gathered(kind, dofs_n, blk_n, carried_n, s, sd, sdd), w0n, w1n, w2n, comb_csr, speed,
+                                            convective)
         levels = np.empty((3, q.size))
         levels[0], levels[1], levels[2] = q, qd, qdd
         track_levels = np.empty((3, cons.size))
@@ -453,23 +487,25 @@ def run_steps(kind, exact, reduced, geometry, vehicle, rows_c, coefficients, inp
                                                                       slaved[0].copy(), slaved[1].copy(), slaved[2].copy(), s, sd, sdd,
                                                                       vehicle_force, track_contact, zeros_s, True)
         known_rd = np.dot(known, rd_new)
-        predicted, tu, conv, rate_u, w_track = predicted_rows(kind, carried_n, blk_n, dofs_n, w0n, w1n, w2n, comb, u_s, v_s, w_s,
+        predicted, tu, conv, rate_u, w_track = predicted_rows(kind, carried_n, blk_n, dofs_n, w0n, w1n, w2n, comb_csr, u_s, v_s, w_s,
                                                               zeros_s, dt, beta, gamma, speed, convective)
         n_c, n_d = cons.size, creep.size
         c = np.empty(active.size)
         target = np.dot(known_cons, rdd_new) + conv[cons]
         c[:n_c] = (np.dot(Rv_cons, u_q) + tu[cons]) - target / cM
-        w_rows = np.dot(Rv[creep], w_q) + w_track[creep]
+        w_rows = np.dot(Rv_creep, w_q) + w_track[creep]
         if convective and n_d > 0:
             # Slip velocity relative to the rail surface under the moving wheel: + V R' s at the
             # predictor u~ (as GeneralizedAlpha.step does with Rows.convective_rate).
             w_rows = w_rows + rate_u[creep]
         c[n_c:n_c + n_d] = -(w_rows + known_rd[creep]) / a_coef
-        c[n_c + n_d:] = -np.dot(known[springs], r_new)
+        c[n_c + n_d:] = -np.dot(known_springs, r_new)
         # system.solve: Schur complement over the active rows, then one track solve.
         slot = blk_n[0]
-        c_rows = c - np.dot(comb_a, rows_dot(slot, w0n, h))
-        q_new, z = _schur(H_a, comb_a, rows_gram(slot, w0n, blk_n[6]), inv_w, Av_inv, b_q, Rv_a, Y, c_rows)
+        c_rows = c - combination_vector(comb_a_csr, rows_dot(slot, w0n, h))
+        q0 = np.dot(Av_inv, b_q)
+        z = scaled_solve(combination_gram(comb_a_csr, H_a, rows_gram(slot, w0n, blk_n[6])), inv_w, np.dot(Rv_a, q0), c_rows)
+        q_new = q0 - np.dot(Y, z)
         s_new, per_unique, load_new = track_solve(kind, exact, reduced, blk_n, dofs_n, w0n, np.dot(comb_a.T, z), b_s)
         qd_new, qdd_new = _correct(q_new, u_q, w_q, a_coef, cM)
         sd_new, sdd_new = _correct(s_new, u_s, w_s, a_coef, cM)
@@ -493,7 +529,7 @@ def run_steps(kind, exact, reduced, geometry, vehicle, rows_c, coefficients, inp
         leading = position
         if every > 0 and (step + 1) % every == 0:
             _record(record, (step + 1) // every, q, qd, qdd, f_new, cons, creep_group, grav_group, output,
-                    np.dot(comb, rail_rows(kind, carried, blk_n, dofs_n, w0n, s)), dal_static, dal_linear)
+                    combination_vector(comb_csr, rail_rows(kind, carried, blk_n, dofs_n, w0n, s)), dal_static, dal_linear)
         elements_prev[:] = elements_new
         dofs_p[:], w0p[:], w1p[:], w2p[:] = dofs_n, w0n, w1n, w2n
         blk_p = blk_n

@@ -43,7 +43,8 @@ from numba import njit
 from vtiss.timedomain.fused_kernels import (REDUCED, _record, _unique_values, carried_values, contact_rows, diverged, moved_blocks,
                                             predicted_rows, rail_rows, row_blocks, step_position, step_right_hand_sides,
                                             store_contact_force, track_solve)
-from vtiss.timedomain.kernels import _correct
+from vtiss.timedomain.kernels import _correct, scaled_solve
+from vtiss.timedomain.row_combination import combination_gram, combination_vector
 from vtiss.timedomain.track_kernels import rows_dot, rows_gram
 
 #: Stop codes of :func:`run_nonlinear_steps` (the first five as in fused_kernels).
@@ -150,24 +151,6 @@ def _linearise(point, creep_weights, base_weights, normal, springs, creep, tange
 
 
 @njit(cache=True)
-def _schur_iterate(S0, inverse_weights, Rv_q0, c_rows):
-    """Row multipliers z of kernels._schur with its step-constant parts computed once per step:
-    S0 = H + comb G comb^T and R_v A_v^-1 b_v (a Newton iterate changes only D and c); the same
-    operations in the same order, so the same numbers as the generic path's solve."""
-    S = S0.copy()
-    m = S.shape[0]
-    for i in range(m):
-        S[i, i] += inverse_weights[i]
-    rhs = Rv_q0 - c_rows
-    d = 1.0 / np.sqrt(np.abs(np.diag(S)))
-    for i in range(m):
-        rhs[i] *= d[i]
-        for j in range(m):
-            S[i, j] *= d[i] * d[j]
-    return d * np.linalg.solve(S, rhs)
-
-
-@njit(cache=True)
 def _read_rows(z, p, weights, offset, normal, grav, creep, n_d, gap, lateral, slip, forces):
     """Row forces z / p (``forces`` over active rows: creep, normal, gravitational) and the values
     the law reads from them: gap and lateral displacement (force / weight - offset), slip velocity."""
@@ -191,7 +174,8 @@ def run_nonlinear_steps(kind, exact, reduced, geometry, vehicle, rows_n, coeffic
     ----------
     kind, exact, reduced, geometry, vehicle, coefficients, inputs : as :func:`vtiss.timedomain.fused_kernels.run_steps`.
     rows_n : (comb, Rv_creep, known, creep, normal, grav, springs, active, output, comb_a, Rv_a, Y, H_a,
-        known_springs, creep_group, gravitational_group, base_weights)
+        known_springs, creep_group, gravitational_group, base_weights, comb and comb_a as CSR
+        (:func:`vtiss.timedomain.row_combination.combination_csr`))
     state : (q, qd, qdd, s, sd, sdd, forces, vehicle_force, track_contact, t), updated in place.
     law : (grid, values, centred, constants (V, G, mu, creep floor), saturation, tangent floor, newton,
         gap_tolerance, force_tolerance, max_iterations, yaw (4,), point (17, 8), creep weights (16,)),
@@ -210,7 +194,7 @@ def run_nonlinear_steps(kind, exact, reduced, geometry, vehicle, rows_n, coeffic
     comb, Rv_creep, known, creep, normal, grav, springs, active = (rows_n[0], rows_n[1], rows_n[2], rows_n[3], rows_n[4], rows_n[5],
                                                                    rows_n[6], rows_n[7])
     output, comb_a, Rv_a, Y, H_a, known_springs = rows_n[8], rows_n[9], rows_n[10], rows_n[11], rows_n[12], rows_n[13]
-    creep_group, grav_group, base_weights = rows_n[14], rows_n[15], rows_n[16]
+    creep_group, grav_group, base_weights, comb_csr, comb_a_csr = rows_n[14], rows_n[15], rows_n[16], rows_n[17], rows_n[18]
     grid, values, centred, constants, saturation, tangent_floor = law[0], law[1], law[2], law[3], law[4], law[5]
     newton, gap_tol, force_tol, max_iterations, yaw, point, creep_weights = law[6], law[7], law[8], law[9], law[10], law[11], law[12]
     beta, gamma, alpha_f = coefficients[0], coefficients[1], coefficients[3]
@@ -249,7 +233,7 @@ def run_nonlinear_steps(kind, exact, reduced, geometry, vehicle, rows_n, coeffic
         # The solver's step (GeneralizedAlpha.step); no slaving: the wheels ride on their springs.
         u_q, w_q, u_s, v_s, w_s, b_q, b_s, h = step_right_hand_sides(kind, exact, reduced, blk_n, vehicle, coefficients, dt, q, qd, qdd,
                                                                       s, sd, sdd, vehicle_force, track_contact, zeros_s, False)
-        predicted, _tu, _conv, rate_u, w_track = predicted_rows(kind, carried_n, blk_n, dofs_n, w0n, w1n, w2n, comb, u_s, v_s, w_s,
+        predicted, _tu, _conv, rate_u, w_track = predicted_rows(kind, carried_n, blk_n, dofs_n, w0n, w1n, w2n, comb_csr, u_s, v_s, w_s,
                                                                 zeros_s, dt, beta, gamma, speed, convective)
         w_rows = np.dot(Rv_creep, w_q)
         for i in range(n_d):
@@ -261,8 +245,8 @@ def run_nonlinear_steps(kind, exact, reduced, geometry, vehicle, rows_n, coeffic
         known_r = np.dot(known_springs, r_new)
         # Constant over the Newton iterates: R A^-1 b_s at the rows and the rows' compliance block.
         slot = blk_n[0]
-        c_track = np.dot(comb_a, rows_dot(slot, w0n, h))
-        S0 = H_a + comb_a @ rows_gram(slot, w0n, blk_n[6]) @ comb_a.T
+        c_track = combination_vector(comb_a_csr, rows_dot(slot, w0n, h))
+        S0 = combination_gram(comb_a_csr, H_a, rows_gram(slot, w0n, blk_n[6]))
         q0 = Av_inv @ b_q
         Rv_q0 = Rv_a @ q0
         c = np.empty(n_a)
@@ -275,7 +259,7 @@ def run_nonlinear_steps(kind, exact, reduced, geometry, vehicle, rows_n, coeffic
             _linearise(lin_point, lin_weights, base_weights, normal, springs, creep, tangent_floor, p, a_coef, inv_w, weights, offset)
             for i in range(springs.size):
                 c[n_d + i] = -(known_r[i] + (offset[i] if i < normal.size else 0.0))
-            z = _schur_iterate(S0, inv_w, Rv_q0, c - c_track)
+            z = scaled_solve(S0, inv_w, Rv_q0, c - c_track)
             solves += 1
             previous_gap, previous_creep = gap.copy(), f_a[:n_d].copy()
             _read_rows(z, p, weights, offset, normal, grav, creep, n_d, gap, lateral, slip, f_a)
@@ -332,7 +316,7 @@ def run_nonlinear_steps(kind, exact, reduced, geometry, vehicle, rows_n, coeffic
                 shown[normal[i]] = point[NORMAL, i]
             j = (step + 1) // every
             _record(record, j, q, qd, qdd, shown, normal, creep_group, grav_group, output,
-                    np.dot(comb, rail_rows(kind, carried, blk_n, dofs_n, w0n, s)), dal_static, dal_linear)
+                    combination_vector(comb_csr, rail_rows(kind, carried, blk_n, dofs_n, w0n, s)), dal_static, dal_linear)
             _record_point(record[10], record[11], j, point)
         elements_prev[:] = elements_new
         blk_p = blk_n

@@ -94,19 +94,27 @@ if njit is not None:
         return xd, xdd
 
     @njit(cache=True)
-    def _schur(H, comb, gram_basis, inverse_weights, vehicle_inverse, b_v, Rv, Y, c_rows):
-        S = H + comb @ gram_basis @ comb.T
+    def scaled_solve(S0, inverse_weights, Rv_q0, c_rows):
+        """Row multipliers z of (S0 + diag(inverse_weights)) z = R_v A_v^-1 b_v - c' with the symmetric
+        diagonal scaling: the part of :func:`_schur` after its constant matrix S0 = H + comb G comb^T
+        and R_v A_v^-1 b_v (the fused loops form those themselves; the nonlinear loop keeps them over
+        its Newton iterates)."""
+        S = S0.copy()
         m = S.shape[0]
         for i in range(m):
             S[i, i] += inverse_weights[i]
-        q0 = vehicle_inverse @ b_v
-        rhs = Rv @ q0 - c_rows
+        rhs = Rv_q0 - c_rows
         d = 1.0 / np.sqrt(np.abs(np.diag(S)))
         for i in range(m):
             rhs[i] *= d[i]
             for j in range(m):
                 S[i, j] *= d[i] * d[j]
-        z = d * np.linalg.solve(S, rhs)
+        return d * np.linalg.solve(S, rhs)
+
+    @njit(cache=True)
+    def _schur(H, comb, gram_basis, inverse_weights, vehicle_inverse, b_v, Rv, Y, c_rows):
+        q0 = vehicle_inverse @ b_v
+        z = scaled_solve(H + comb @ gram_basis @ comb.T, inverse_weights, Rv @ q0, c_rows)
         return q0 - Y @ z, z
 
     @njit(cache=True)

@@ -104,25 +104,33 @@ class ReducedTrack:
         self.n = m + n_r
         self._M_phys = track.M
         self._coeffs = None
+        self._configured = {}  # (c_K, c_M, c_C) -> (D^-1, c_K, Phi_r D^-1, S_rail), the last two sets
         self._row_cache = RowCache(self._rail_pos)
 
     # --- constant matrices ------------------------------------------------------------------
     def configure(self, c_K: float, c_M: float, c_C: float) -> None:
-        if self._coeffs == (c_K, c_M, c_C):
+        key = (c_K, c_M, c_C)
+        if self._coeffs == key:
             return
         if not c_K > 0:
             raise ParameterError("the reduced track's residual coordinates are massless: it needs an implicit integrator "
                                  "(hht or newmark), not an explicit one; use the exact track for zhai")
-        D = c_K * np.diag(self.omega2) + c_M * np.eye(self.n_modes) + c_C * self.modal_damping
-        self._Dinv = np.ascontiguousarray(sla.inv(D))
-        self._Dinv = 0.5 * (self._Dinv + self._Dinv.T)
-        self._c_K = float(c_K)
-        # Per configure, over all rail DOFs: rows of (A^-1 restricted to the modes) and the
-        # compliance block S = Phi_r D^-1 Phi_r^T + G / c_K; the rows only gather from them.
-        self._Ft_rail = np.ascontiguousarray(self._phi_rail @ self._Dinv)
-        self._S_rail = self._Ft_rail @ self._phi_rail.T + self.G / self._c_K
+        if key not in self._configured:
+            # A run configures twice (the static start with (1, 0, 0), then the integrator's
+            # coefficients): the last two sets are kept, so that the next simulate() on this system
+            # does not form them again (~15 ms each on the reference track, 330 modes).
+            D = c_K * np.diag(self.omega2) + c_M * np.eye(self.n_modes) + c_C * self.modal_damping
+            Dinv = np.ascontiguousarray(sla.inv(D))
+            Dinv = 0.5 * (Dinv + Dinv.T)
+            # Over all rail DOFs: rows of (A^-1 restricted to the modes) and the compliance block
+            # S = Phi_r D^-1 Phi_r^T + G / c_K; the rows only gather from them.
+            Ft_rail = np.ascontiguousarray(self._phi_rail @ Dinv)
+            self._configured[key] = (Dinv, float(c_K), Ft_rail, Ft_rail @ self._phi_rail.T + self.G / float(c_K))
+            while len(self._configured) > 2:
+                self._configured.pop(next(iter(self._configured)))
+        self._Dinv, self._c_K, self._Ft_rail, self._S_rail = self._configured[key]
         self._row_cache.clear()
-        self._coeffs = (c_K, c_M, c_C)
+        self._coeffs = key
 
     def fused_arrays(self) -> tuple | None:
         """The configured operator's arrays for the compiled whole-step loop
