@@ -174,16 +174,20 @@ def _reduced_values(reduced, blk, X):
 
 
 @njit(cache=True)
-def _reduced_particular(reduced, u_s, w_s, s, sd, sdd, track_contact, c_inertia, alpha_m, alpha_f):
+def _reduced_particular(reduced, u_s, w_s, s, sd, sdd, track_contact, c_inertia, alpha_m, alpha_f, inverse_load):
     """Reduced track: A^-1 (M a_M + C a_C + K a_K + load) without the modal damping product, with the
     generalized-alpha step's a_M = c_inertia u~ - alpha_m s'', a_C = alpha s' - p w, a_K = alpha s and
     load = alpha f_n (alpha = -alpha_f, p = 1 - alpha_f) formed entry by entry in the same pass (the
     arithmetic of the array expressions they replace, without their five temporaries of the state's
     size). With D = c_K Omega^2 + c_M I + c_C C_m, C_m a = (D a - (c_K Omega^2 + c_M) a) / c_C, so the
     modal block is D^-1 (a_M + Omega^2 a_K - (c_K Omega^2 + c_M) a_C / c_C + load) + a_C / c_C: one
-    product with D^-1 instead of one with C_m and one with D^-1. Residual block: (a_K + load) / c_K."""
+    product with D^-1 instead of one with C_m and one with D^-1. Residual block: (a_K + load) / c_K.
+    ``inverse_load`` (m,), when given (the linear loop; empty otherwise): D^-1 times the modal block of
+    the stored contact force, so that the modal load enters as alpha D^-1 f_n after the product
+    (see :func:`run_steps`)."""
     m, omega2, Dinv, c_K, c_M, c_C = reduced[0], reduced[1], reduced[3], reduced[4], reduced[12], reduced[13]
     p, alpha = 1.0 - alpha_f, -alpha_f
+    folded = inverse_load.size > 0
     e = np.empty(m)
     rate = np.empty(m)
     out = np.empty(u_s.size)
@@ -197,10 +201,13 @@ def _reduced_particular(reduced, u_s, w_s, s, sd, sdd, track_contact, c_inertia,
             if alpha_m != 0.0:
                 a_M = a_M - alpha_m * sdd[i]
             rate[i] = a_C / c_C
-            e[i] = a_M + omega2[i] * a_K - (c_K * omega2[i] + c_M) * rate[i] + load
+            e[i] = a_M + omega2[i] * a_K - (c_K * omega2[i] + c_M) * rate[i] + (0.0 if folded else load)
         else:
             out[i] = (a_K + load) / c_K
     out[:m] = selected_rows_dot(Dinv, np.arange(m), e)  # in-loop, not BLAS: no thread start-up per step
+    if folded:
+        for i in range(m):
+            out[i] += alpha * inverse_load[i]
     for i in range(m):
         out[i] += rate[i]
     return out
@@ -268,7 +275,7 @@ def moved_blocks(kind, exact, reduced, elements_prev, elements_new, dofs, blk, c
 
 @njit(cache=True)
 def step_right_hand_sides(kind, exact, reduced, blk, vehicle, coefficients, dt, q0, qd0, qdd0, s, sd, sdd, vehicle_force,
-                          track_contact, zeros_s, interleaved):
+                          track_contact, zeros_s, interleaved, inverse_load):
     """The solver's step up to the solves (GeneralizedAlpha.step): the predictors (u, v, w) of the
     vehicle (from q0, qd0, qdd0) and of the track, the vehicle's right-hand side b_q, and the
     track's b = M a_s + C a_C + K a_K (+ alpha f_n) as the solve needs it (exact track: b; reduced
@@ -276,6 +283,7 @@ def step_right_hand_sides(kind, exact, reduced, blk, vehicle, coefficients, dt, 
     ``interleaved`` (exact track): M a_M + C a_C + K a_K by the interleaved pass (faster; the linear
     loop) or in the generic path's CSR order (the nonlinear loop: its Hertz springs amplify the other
     summation order's round-off on the 5 mm dip case from 3.6e-12 to 2.4e-11 of the peak displacement).
+    ``inverse_load``: see :func:`_reduced_particular` (empty: the load enters before the product).
 
     Returns (u_q, w_q, u_s, v_s, w_s, b_q, b_s, h)."""
     Mv, Cv, Fv = vehicle[0], vehicle[1], vehicle[3]
@@ -307,7 +315,7 @@ def step_right_hand_sides(kind, exact, reduced, blk, vehicle, coefficients, dt, 
             b_s += load
         h = selected_rows_dot(exact[9], blk[1], b_s)  # rows of F^T = (A^-1 P)^T: r . A^-1 b
     else:
-        b_s = _reduced_particular(reduced, u_s, w_s, s, sd, sdd, track_contact, c_inertia, alpha_m, alpha_f)  # here already A^-1 b
+        b_s = _reduced_particular(reduced, u_s, w_s, s, sd, sdd, track_contact, c_inertia, alpha_m, alpha_f, inverse_load)  # A^-1 b
         h = _reduced_values(reduced, blk, b_s.reshape(1, b_s.size))[:, 0].copy()
     return u_q, w_q, u_s, v_s, w_s, b_q, b_s, h
 
@@ -341,31 +349,37 @@ def predicted_rows(kind, carried, blk, dofs, w0, w1, w2, comb, u_s, v_s, w_s, ze
 @njit(cache=True)
 def track_solve(kind, exact, reduced, blk, dofs, w0, y, b_s):
     """The new track state A^-1 (b - R^T y) from the row multipliers' combination y, with R^T y on
-    the rows' distinct DOFs (``per_unique``) and, exact track, R^T y itself (``load``, (n,); an
-    empty array on the reduced track). Returns (s_new, per_unique, load)."""
+    the rows' distinct DOFs (``per_unique``) and, exact track, R^T y itself (``load``, (n,)); reduced
+    track, ``load`` is the modal block of A^-1 R^T y, D^-1 Phi_u^T R^T y (m,). Returns (s_new, per_unique, load)."""
     per_unique = rows_transpose(blk[0], w0, y, blk[1].size)
     if kind == EXACT:
         load = rows_transpose(dofs, w0, y, b_s.size)
         return skyline_solve(exact[3], exact[4], exact[5], exact[6], exact[7], exact[8], b_s - load), per_unique, load
     m, Ft_rail, c_K = reduced[0], reduced[6], reduced[4]
     state_u = blk[3]
+    modal = np.zeros(m)
+    selected_rows_transpose_add(Ft_rail, blk[1], per_unique, modal)  # D^-1 Phi_u^T = (Phi_u D^-1)^T
     s_new = b_s.copy()
-    selected_rows_transpose_add(Ft_rail, blk[1], -per_unique, s_new[:m])  # D^-1 Phi_u^T = (Phi_u D^-1)^T
+    for i in range(m):
+        s_new[i] -= modal[i]
     for i in range(state_u.size):
         s_new[state_u[i]] -= per_unique[i] / c_K
-    return s_new, per_unique, np.zeros(0)
+    return s_new, per_unique, modal
 
 
 @njit(cache=True)
-def store_contact_force(kind, reduced, blk, load, per_unique, p, track_contact):
+def store_contact_force(kind, reduced, blk, load, per_unique, p, track_contact, modal):
     """The stored contact force R^T f = R^T y / p into ``track_contact``, from the load the track
-    solve already formed (:func:`track_solve`)."""
+    solve already formed (:func:`track_solve`). Reduced track: its modal block Phi_u^T R^T y / p only
+    with ``modal`` (the linear loop forms it once, when it stops: :func:`run_steps`)."""
     if kind == EXACT:
         track_contact[:] = load / p
         return
     m, phi_rail, state_u = reduced[0], reduced[5], blk[3]
-    track_contact[:] = 0.0
-    selected_rows_transpose_add(phi_rail, blk[1], per_unique / p, track_contact[:m])
+    if modal:
+        track_contact[:m] = 0.0
+        selected_rows_transpose_add(phi_rail, blk[1], per_unique / p, track_contact[:m])
+    track_contact[m:] = 0.0
     for i in range(state_u.size):
         track_contact[state_u[i]] = per_unique[i] / p
 
@@ -458,12 +472,23 @@ def run_steps(kind, exact, reduced, geometry, vehicle, rows_c, coefficients, inp
     # step (the new displacement values come out of the Schur solve), recomputed from the state
     # only when a wheelset moves to another rail element. The exact track gathers them directly.
     carried = _unique_values(reduced, blk_p, s, sd, sdd) if kind == REDUCED else np.zeros((1, 3))
+    # Reduced track with a stored contact force (alpha_f != 0): its modal block Phi_u^T R^T y / p enters
+    # a step only through D^-1 (the load of the right-hand side), and D^-1 Phi_u^T R^T y is the track
+    # solve's own product. So D^-1 f_n is carried (``inverse_load``), and the block itself is formed
+    # once, when the loop stops (:func:`_settle_contact`): one pass over the rows of Phi_r less per step.
+    folded = kind == REDUCED and alpha_f != 0.0
+    inverse_load = np.zeros(0)
+    if folded:
+        inverse_load = selected_rows_dot(reduced[3], np.arange(reduced[0]), track_contact[:reduced[0]].copy())
+    committed, last_blk, last_per_unique = False, blk_p, np.zeros(0)
     for step in range(control[0], control[1]):
         position, shift_due = step_position(geometry, step)
         if shift_due:
+            _settle_contact(committed, reduced, last_blk, last_per_unique, p, track_contact)
             return step, SHIFT, leading
         i_prev, i_new = (0, 0) if warm else (step, step + 1)
         if not contact_rows(position, offsets, x_first, length, dof_table, poly, elements_new, dofs_n, w0n, w1n, w2n):
+            _settle_contact(committed, reduced, last_blk, last_per_unique, p, track_contact)
             return step, OFF_RAIL, leading
         blk_n, carried_n = moved_blocks(kind, exact, reduced, elements_prev, elements_new, dofs_n, blk_p, carried, s, sd, sdd)
         r_prev, r_new = R[i_prev], R[i_new]
@@ -485,7 +510,7 @@ def run_steps(kind, exact, reduced, geometry, vehicle, rows_c, coefficients, inp
         # The solver's step (GeneralizedAlpha.step) from the slaved state.
         u_q, w_q, u_s, v_s, w_s, b_q, b_s, h = step_right_hand_sides(kind, exact, reduced, blk_n, vehicle, coefficients, dt,
                                                                       slaved[0].copy(), slaved[1].copy(), slaved[2].copy(), s, sd, sdd,
-                                                                      vehicle_force, track_contact, zeros_s, True)
+                                                                      vehicle_force, track_contact, zeros_s, True, inverse_load)
         known_rd = np.dot(known, rd_new)
         predicted, tu, conv, rate_u, w_track = predicted_rows(kind, carried_n, blk_n, dofs_n, w0n, w1n, w2n, comb_csr, u_s, v_s, w_s,
                                                               zeros_s, dt, beta, gamma, speed, convective)
@@ -515,13 +540,18 @@ def run_steps(kind, exact, reduced, geometry, vehicle, rows_c, coefficients, inp
         # The law's update: a tensile constraint force changes the active set (not taken here).
         for i in range(n_c):
             if f_new[cons[i]] < 0.0:
+                _settle_contact(committed, reduced, last_blk, last_per_unique, p, track_contact)
                 return step, RELEASE, leading
         if diverged(q_new, reference, qd_new, qdd_new, s_new):
+            _settle_contact(committed, reduced, last_blk, last_per_unique, p, track_contact)
             return step, DIVERGED, leading
         if alpha_f != 0.0:
             f_a = f_new[active]
             vehicle_force[:] = np.dot(Cv, qd_new) + np.dot(Kv, q_new) + np.dot(Rv_a.T, f_a)
-            store_contact_force(kind, reduced, blk_n, load_new, per_unique, p, track_contact)
+            store_contact_force(kind, reduced, blk_n, load_new, per_unique, p, track_contact, not folded)
+            if folded:
+                inverse_load = load_new / p
+                committed, last_blk, last_per_unique = True, blk_n, per_unique
         if kind == REDUCED:
             carried = carried_values(blk_n, h, per_unique, predicted, a_coef, cM)
         q[:], qd[:], qdd[:], s[:], sd[:], sdd[:], forces[:] = q_new, qd_new, qdd_new, s_new, sd_new, sdd_new, f_new
@@ -533,7 +563,16 @@ def run_steps(kind, exact, reduced, geometry, vehicle, rows_c, coefficients, inp
         elements_prev[:] = elements_new
         dofs_p[:], w0p[:], w1p[:], w2p[:] = dofs_n, w0n, w1n, w2n
         blk_p = blk_n
+    _settle_contact(committed, reduced, last_blk, last_per_unique, p, track_contact)
     return control[1], DONE, leading
+
+
+@njit(cache=True)
+def _settle_contact(committed, reduced, blk, per_unique, p, track_contact):
+    """The stored contact force's modal block at the last step :func:`run_steps` committed on the
+    reduced track with ``inverse_load`` (``committed``: one was; its residual block is current)."""
+    if committed:
+        store_contact_force(REDUCED, reduced, blk, np.zeros(0), per_unique, p, track_contact, True)
 
 
 @njit(cache=True)

@@ -232,7 +232,8 @@ def run_nonlinear_steps(kind, exact, reduced, geometry, vehicle, rows_n, coeffic
         r_new, rd_new = R[i_new], Rd[i_new]
         # The solver's step (GeneralizedAlpha.step); no slaving: the wheels ride on their springs.
         u_q, w_q, u_s, v_s, w_s, b_q, b_s, h = step_right_hand_sides(kind, exact, reduced, blk_n, vehicle, coefficients, dt, q, qd, qdd,
-                                                                      s, sd, sdd, vehicle_force, track_contact, zeros_s, False)
+                                                                      s, sd, sdd, vehicle_force, track_contact, zeros_s, False,
+                                                                      np.zeros(0))
         predicted, _tu, _conv, rate_u, w_track = predicted_rows(kind, carried_n, blk_n, dofs_n, w0n, w1n, w2n, comb_csr, u_s, v_s, w_s,
                                                                 zeros_s, dt, beta, gamma, speed, convective)
         w_rows = np.dot(Rv_creep, w_q)
@@ -302,7 +303,7 @@ def run_nonlinear_steps(kind, exact, reduced, geometry, vehicle, rows_n, coeffic
             f_new[active[i]] = f_a[i]
         if alpha_f != 0.0:
             vehicle_force[:] = np.dot(Cv, qd_new) + np.dot(Kv, q_new) + np.dot(Rv_a.T, f_a)
-            store_contact_force(kind, reduced, blk_n, load_new, per_unique, p, track_contact)
+            store_contact_force(kind, reduced, blk_n, load_new, per_unique, p, track_contact, True)
         if kind == REDUCED:
             carried = carried_values(blk_n, h, per_unique, predicted, a_coef, cM)
         q[:], qd[:], qdd[:], s[:], sd[:], sdd[:], forces[:] = q_new, qd_new, qdd_new, s_new, sd_new, sdd_new, f_new
