@@ -61,15 +61,16 @@ def reference_case(preset):
 
 def test_fused_equals_generic_on_the_reference_case(reference_case):
     fused, generic = run(True, **reference_case), run(False, **reference_case)
-    # Every step but the window shift's in the compiled loop; the shift step on the generic path.
-    assert fused.metadata["fused_steps"] == 699 and fused.metadata["generic_steps"] == 1
+    # Every step in the compiled loop: it stops before the window shift, the driver shifts the
+    # state, and the loop takes the step in the shifted window.
+    assert fused.metadata["fused_steps"] == 700 and fused.metadata["generic_steps"] == 0
     assert fused.metadata["fused_stops_shift"] == 1 and generic.metadata["fused_steps"] == 0
     diff = relative_differences(fused, generic)
-    # Measured 2.6e-12 (displacement), 5.2e-12 (Q), 3.7e-12 (Y), 5.2e-12 (rail): bound 2e-11 (~4x),
-    # inside the 1e-10.
+    # Measured 2.8e-12 (displacement), 7.1e-12 (Q), 4.2e-12 (Y), 6.3e-12 (rail; 2.6 / 5.2 / 3.7 / 5.2e-12
+    # with the shift step on the generic path): bound 2e-11 (~3x), inside the 1e-10.
     assert max(diff[k] for k in DIRECT) <= 2e-11, diff
-    # Velocities, accelerations and the D'Alembert loads (from the accelerations): measured 4.7e-10,
-    # 2.8e-9, 1.7e-9. The independent yardstick is the generic compiled path against the NumPy path
+    # Velocities, accelerations and the D'Alembert loads (from the accelerations): measured 3.4e-10,
+    # 2.8e-9, 1.7e-9 (floor below: 3.1e-10, 1.9e-9, 1.2e-9). The independent yardstick is the generic compiled path against the NumPy path
     # (VTISS_NUMBA=0) on the same case: the same round-off amplified by c_M (1.4-2.4e-9 in the
     # benchmark). The fused path stays within 3x of that floor, output by output.
     floor = numpy_floor(generic, reference_case)
@@ -78,14 +79,16 @@ def test_fused_equals_generic_on_the_reference_case(reference_case):
 
 
 def test_fused_reduced_track_equals_generic(reference_case):
-    case = dict(reference_case, duration=0.03, track_model="reduced")
+    case = dict(reference_case, track_model="reduced")
     fused, generic = run(True, **case), run(False, **case)
-    assert fused.metadata["fused_steps"] == 500 and fused.metadata["generic_steps"] == 0  # no window shift before 0.03 s
+    # 700 steps with one window shift (the reduced operator's modal shift map and its stored contact
+    # force, formed when the loop stops, both on the way)
+    assert fused.metadata["fused_steps"] == 700 and fused.metadata["generic_steps"] == 0 and fused.metadata["fused_stops_shift"] == 1
     diff = relative_differences(fused, generic)
-    # Contact values from the Schur solve instead of row products over the modes: measured 1.5e-12
-    # (displacement), 6.7e-12 (Q), 3.9e-12 (Y), 6.7e-12 (rail vertical); bound 3e-11 (~4.5x).
+    # Contact values from the Schur solve instead of row products over the modes: measured 1.7e-12
+    # (displacement), 6.1e-12 (Q), 4.6e-12 (Y), 5.8e-12 (rail vertical); bound 3e-11 (~5x).
     assert max(diff[k] for k in DIRECT) <= 3e-11, diff
-    # Measured 2.1e-10 (velocity), 2.8e-9 (acceleration), 1.7e-9 (D'Alembert): the exact track's
+    # Measured 4.0e-10 (velocity), 2.8e-9 (acceleration), 1.7e-9 (D'Alembert): the exact track's
     # round-off floor above; bound 1e-8 (~3.5x).
     assert max(diff[k] for k in ("velocity", "acceleration", "wheel_force_vertical_dalembert")) <= 1e-8, diff
 

@@ -195,6 +195,8 @@ def _integrate(system, solver, law, window: Window, recorder: Recorder, state, r
             window.shifts += 1
             position -= window.cell
             rows = system.rows(position - system.speed * dt, derivatives=True)
+            if fused is not None and fused.takes_shift_step and fused.ready():
+                continue  # the compiled loop takes the step in the shifted window
         new_rows = system.rows(position, derivatives=True)
         inputs = StepInputs(R[n + 1], Rd[n + 1], Rdd[n + 1], position)
         state = advance(system, solver, law, state, rows, new_rows, dt, inputs, (R[n], Rd[n], Rdd[n]))

@@ -116,6 +116,11 @@ class FusedPath:
                        a["wheel_force_vertical_dalembert"], a["wheel_force_lateral"], a["rail_vertical"], a["rail_lateral"], a["in_contact"])
         self.no_record = (0,) + self.record[1:]
 
+    #: After the driver shifts the window, the loop takes the step in the shifted window (the step's
+    #: arithmetic does not depend on the shift; the generic step cost ~1.3 ms on the reduced track,
+    #: 19 per simulated second on the reference case). The nonlinear loop leaves it to the generic path.
+    takes_shift_step = True
+
     def ready(self) -> bool:
         """Every wheel in contact: the state the loop steps."""
         return bool(self.law.in_contact.all())

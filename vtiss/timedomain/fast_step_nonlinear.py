@@ -43,6 +43,8 @@ class NonlinearFusedPath(FusedPath):
         Schur solves over the contact rows in the compiled loop (Newton iterates included).
     """
 
+    takes_shift_step = False  # the window-shift step stays on the generic path (as before)
+
     def __init__(self, system, solver, law, recorder, R, Rd, Rdd, dt, window, reference):
         from vtiss.timedomain import fused_nonlinear as fn
         from vtiss.timedomain.driver import MAX_NEWTON_ITERATIONS

@@ -105,6 +105,7 @@ class ReducedTrack:
         self._M_phys = track.M
         self._coeffs = None
         self._configured = {}  # (c_K, c_M, c_C) -> (D^-1, c_K, Phi_r D^-1, S_rail), the last two sets
+        self._shift_maps = {}  # n -> Phi^T M S_n Phi, the modal block of a shift by n cells
         self._row_cache = RowCache(self._rail_pos)
 
     # --- constant matrices ------------------------------------------------------------------
@@ -187,11 +188,16 @@ class ReducedTrack:
         )
 
     def shift(self, s: np.ndarray, n: int) -> np.ndarray:
-        # The modal basis is not shift-invariant: through physical DOFs and back. The residual
-        # coordinates are per rail DOF and move with the rail.
+        # The modal basis is not shift-invariant: through physical DOFs and back, Phi^T M S_n Phi,
+        # formed once per n (m x m; two 1272 x 330 products per vector before, 19 window shifts of
+        # three vectors per simulated second on the reference case: ~20 ms of each second). The
+        # residual coordinates are per rail DOF and move with the rail.
         m = self.n_modes
+        if n not in self._shift_maps:
+            moved = self.track.shift_cells(self.phi.T, n).T  # S_n Phi, column by column
+            self._shift_maps[n] = np.ascontiguousarray(self.phi.T @ (self._M_phys @ moved))
         out = np.empty_like(s)
-        out[:m] = self.phi.T @ (self._M_phys @ self.track.shift_cells(self.phi @ s[:m], n))
+        out[:m] = self._shift_maps[n] @ s[:m]
         full = np.zeros(self.track.n_dof)
         full[self.rail] = s[m:]
         out[m:] = self.track.shift_cells(full, n)[self.rail]
