@@ -97,6 +97,22 @@ def test_row_products_are_consistent_with_the_solve(setup):
     np.testing.assert_allclose(rows.apply(X)[:, 2], 3 * rows.dot(b), rtol=0, atol=5e-15 * np.abs(rows.dot(b)).max())
 
 
+def test_window_shift_map_equals_the_shift_through_physical_dofs(setup, rng):
+    # The modal block of a window shift, formed once per n as Phi^T M S_n Phi, against the direct
+    # route of each vector through the physical DOFs: Phi^T M shift_cells(Phi eta). Same products in
+    # another association: measured 1.1-1.2e-15 of the largest entry (seeded draw, n = -1 and 1);
+    # bound 1e-13, ~100x (round-off of sums over 1272 DOFs and 330 modes).
+    _, track, _, op, _, _ = setup
+    s = np.concatenate([rng.standard_normal(op.n_modes) * 1e-4, rng.standard_normal(op.n_residual) * 1e-6])
+    for n in (-1, 1):
+        direct = op.phi.T @ (track.M @ track.shift_cells(op.phi @ s[: op.n_modes], n))
+        shifted = op.shift(s, n)
+        np.testing.assert_allclose(shifted[: op.n_modes], direct, rtol=0, atol=1e-13 * np.abs(direct).max())
+        full = np.zeros(track.n_dof)
+        full[op.rail] = s[op.n_modes :]
+        np.testing.assert_array_equal(shifted[op.n_modes :], track.shift_cells(full, n)[op.rail])  # a block move: exact
+
+
 def test_reduced_track_refuses_explicit_integration(setup):
     from vtiss.errors import ParameterError
 

@@ -59,24 +59,9 @@ def combination_vector(csr, x):
     return out
 
 
-@njit(cache=True, fastmath={"contract"})
+@njit(cache=True)
 def combination_gram(csr, H, G):
     """H + comb G comb^T (n_rows, n_rows) for G (n_basis, n_basis): the Schur matrix's constant part
-    (``H + comb @ G @ comb.T`` with dgemm's sums: T = comb G first, then T comb^T)."""
-    indptr, indices, values = csr
-    n, n_basis = indptr.size - 1, G.shape[0]
-    T = np.zeros((n, n_basis))
-    for i in range(n):
-        for j in range(n_basis):
-            acc = 0.0
-            for p in range(indptr[i], indptr[i + 1]):
-                acc += values[p] * G[indices[p], j]
-            T[i, j] = acc
-    out = np.empty((n, n))
-    for i in range(n):
-        for l in range(n):
-            acc = 0.0
-            for p in range(indptr[l], indptr[l + 1]):
-                acc += T[i, indices[p]] * values[p]
-            out[i, l] = H[i, l] + acc
-    return out
+    (``H + comb @ G @ comb.T`` with dgemm's sums: T = comb G first, then T comb^T = (comb T^T)^T)."""
+    T = combination_dot(csr, G)
+    return H + combination_dot(csr, np.ascontiguousarray(T.T)).T
