@@ -12,7 +12,7 @@ import math
 import time as _time
 
 import numpy as np
-from threadpoolctl import threadpool_limits
+from threadpoolctl import ThreadpoolController
 
 from vtiss.dofs import WHEELSETS
 from vtiss.errors import SimulationError
@@ -143,8 +143,23 @@ def integrate(system, solver, law, window: Window, recorder: Recorder, state, ro
     and OpenBLAS's idle threads spin on the core the loop needs (measured on 2 cores, reduced
     track: 1.38 against 0.97 s per simulated second; docs/performance.md).
     """
-    with threadpool_limits(limits=1, user_api="blas"):
+    with one_blas_thread():
         return _integrate(system, solver, law, window, recorder, state, rows, R, Rd, Rdd, dt, n_steps, n_warm, progress)
+
+
+_controller: dict = {}
+
+
+def one_blas_thread():
+    """Context manager limiting BLAS to one thread (threadpoolctl), for the step loop and for the
+    wheel inputs of :func:`vtiss.timedomain.simulate` (whose small dgemm calls took 0.82 s instead of
+    0.05 s per simulated second with OpenBLAS's two threads on the loaded 2-core machine, reduced
+    reference case; docs/performance.md). The controller is made once per process, at the first
+    call: ``threadpool_limits`` scans the loaded libraries on every call (12 ms)."""
+    controller = _controller.get("blas")
+    if controller is None:
+        controller = _controller["blas"] = ThreadpoolController()
+    return controller.limit(limits=1, user_api="blas")
 
 
 def _integrate(system, solver, law, window: Window, recorder: Recorder, state, rows, R, Rd, Rdd, dt: float, n_steps: int,

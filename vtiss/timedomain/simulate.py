@@ -20,7 +20,7 @@ from vtiss.dofs import WHEELSETS
 from vtiss.errors import ParameterError
 from vtiss.params import Parameters
 from vtiss.timedomain.contact import ConstraintContact, make_contact_law
-from vtiss.timedomain.driver import Recorder, Window, integrate
+from vtiss.timedomain.driver import Recorder, Window, integrate, one_blas_thread
 from vtiss.timedomain.solvers import make_integrator
 from vtiss.timedomain.start import moving_start, static_state
 from vtiss.timedomain.system import CoupledSystem
@@ -191,7 +191,8 @@ def simulate(params: Parameters, speed: float, duration: float, *, dt: float = 1
     solver = make_integrator(integrator, **(integrator_options or {}))
     law = _contact_law(system, contact_law, contact_judgement, contact_options)
     check_stability(system, solver, dt, margin)
-    R, Rd, Rdd = _wheel_signals(system, irregularity, wheel_signals, start_position, n_steps, dt)
+    with one_blas_thread():  # small products: a second BLAS thread only waits (driver.one_blas_thread)
+        R, Rd, Rdd = _wheel_signals(system, irregularity, wheel_signals, start_position, n_steps, dt)
     window = Window(system, margin, cyclic)
     start, rows = moving_start(system, window.start, R[0], law)
     if initial_vehicle_state is not None:
