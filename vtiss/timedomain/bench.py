@@ -105,9 +105,11 @@ def run_time_benchmark(repeats: int = 3, duration: float = 1.0, dt: float = 1e-4
     t0 = time.perf_counter()
     reduced_system = CoupledSystem(params, track, speed, "reduced", reduced_cutoff_hz)
     reduced_build = time.perf_counter() - t0
-    # The reduced track's own kernels too, through a window shift (one every ~520 steps here): its
-    # generic shift step first loads the reduced operator's compiled row kernels (~1 s, which made
-    # the first timed reduced run an outlier: 1.83 against 1.02 and 0.99 s per simulated second).
+    # The reduced track's own kernels too, through a window shift (one every ~520 steps here): the
+    # loop's reduced-track specialisation and the operator's row kernels load on first use (~1 s;
+    # the first timed reduced run was an outlier: 1.83 against 1.02 and 0.99 s per simulated second),
+    # and the operator forms its configured matrices and its shift map once, as the exact track's
+    # factor is formed with the system.
     run("reduced", reduced_system, length=0.06)
     walls = {"exact": [], "numpy": [], "reduced": [], "generic": []}
     for _ in range(max(1, repeats)):
