@@ -149,7 +149,9 @@ def figures(spec, ds, entries: list[dict], directory) -> list[str]:
             bx.fill_between(centres, lo, hi, color="C0", alpha=0.25, step="mid", label="95 % interval of the time-domain mean")
             bx.plot(centres, -cmp["ratio_db"][k], "C3o-", ms=3, lw=1, label="frequency domain / time-domain mean")
             bx.axhline(0, color="0.4", lw=0.8)
-            bx.set_ylim(-10.5, max(3.0, float(np.max(hi)) + 0.5))
+            # Scaled to the data (at least +-0.5 dB), so misses of a few tenths of a dB stay visible.
+            span = max(0.5, 1.25 * float(np.max(np.abs(np.concatenate([lo, hi, cmp["ratio_db"][k]])))))
+            bx.set_ylim(-min(span, 10.5), span)
             bx.set_xscale("log"), bx.set_xlabel("1/3-octave band centre (Hz)"), bx.set_ylabel("band power ratio (dB)")
             bx.grid(True, which="both", alpha=0.3), bx.legend(fontsize=7)
             ax.set_title(f"{spec.name}: {name}, {e['speed_kmh']:g} km/h, C_Y {e['creep_lateral_n'] * 1e-6:.4g} MN; {spec.spectrum}, "
