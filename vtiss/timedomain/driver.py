@@ -8,6 +8,7 @@ driver touches only the public :class:`~vtiss.timedomain.solvers.base.Motion` of
 
 from __future__ import annotations
 
+import functools
 import math
 import time as _time
 
@@ -147,7 +148,9 @@ def integrate(system, solver, law, window: Window, recorder: Recorder, state, ro
         return _integrate(system, solver, law, window, recorder, state, rows, R, Rd, Rdd, dt, n_steps, n_warm, progress)
 
 
-_controller: dict = {}
+@functools.cache
+def _blas_controller() -> ThreadpoolController:
+    return ThreadpoolController()
 
 
 def one_blas_thread():
@@ -156,10 +159,7 @@ def one_blas_thread():
     0.05 s per simulated second with OpenBLAS's two threads on the loaded 2-core machine, reduced
     reference case; docs/performance.md). The controller is made once per process, at the first
     call: ``threadpool_limits`` scans the loaded libraries on every call (12 ms)."""
-    controller = _controller.get("blas")
-    if controller is None:
-        controller = _controller["blas"] = ThreadpoolController()
-    return controller.limit(limits=1, user_api="blas")
+    return _blas_controller().limit(limits=1, user_api="blas")
 
 
 def _integrate(system, solver, law, window: Window, recorder: Recorder, state, rows, R, Rd, Rdd, dt: float, n_steps: int,

@@ -6,8 +6,7 @@ the lateral rows add 0.095 of a rotation row, the gravitational rows average two
 each product with it (13 per step in the fused loops: the rows' kinematics at three levels, their
 values at the predictor, the rows' compliance block comb G comb^T of the Schur solve) was a
 dgemm/dgemv call that cost ~1 us, mostly call overhead on a 44 x 32 x 3 product; over its
-non-zeros it costs ~0.1 us. Measured (scratch timing on the reduced reference case, process
-time): the fused step 85 -> see docs/performance.md, "Fewer passes per step".
+non-zeros it costs ~0.1 us (docs/performance.md, "The reduced step").
 
 Same numbers as BLAS on this machine: OpenBLAS's dgemm sums each entry over k in order with
 fused multiply-adds, its dgemv (one right-hand side) without, so :func:`combination_dot` contracts
